@@ -1,0 +1,1 @@
+"""Types, slot interfaces, the plugin registry, the exploration loop and metrics."""

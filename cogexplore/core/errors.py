@@ -1,0 +1,44 @@
+"""Errors that reach the user as one clear line (the CLI prints ``str(error)`` and exits non-zero).
+
+Every message names the culprit: the plugin, the config key, the file and field, the server.
+"""
+
+from __future__ import annotations
+
+
+class CogExploreError(Exception):
+    """Base of all errors the CLI reports without a traceback."""
+
+
+class ConfigError(CogExploreError):
+    """A configuration value or key is wrong."""
+
+
+class PluginNotFoundError(CogExploreError):
+    """No plugin of that name is registered for the slot."""
+
+
+class PluginLoadError(CogExploreError):
+    """A registered plugin failed to import or does not implement its slot."""
+
+
+class PluginError(CogExploreError):
+    """A plugin broke its slot's contract (e.g. a selector chose a point it was not offered)."""
+
+
+class SceneError(CogExploreError):
+    """A scene file is malformed."""
+
+
+class LLMError(CogExploreError):
+    """A language-model call failed after its retries."""
+
+
+class MissingExtraError(CogExploreError):
+    """An optional dependency is not installed."""
+
+    def __init__(self, what: str, extra: str, detail: str = "") -> None:
+        msg = f"{what} needs an optional dependency: pip install 'cogexplore[{extra}]'"
+        if detail:
+            msg += f" ({detail})"
+        super().__init__(msg)

@@ -1,0 +1,1 @@
+"""A template third-party cogexplore plugin package."""

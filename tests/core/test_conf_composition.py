@@ -1,0 +1,61 @@
+"""Every file under conf/ composes, and every plugin config names a registered plugin."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_module
+from omegaconf import OmegaConf
+
+import cogexplore.conf
+from cogexplore.core.interfaces import SLOTS
+from cogexplore.core.pipeline import loop_config, task_from_config
+from cogexplore.core.registry import registry
+
+CONF = Path(cogexplore.conf.__file__).parent
+
+
+def conf_files() -> list[tuple[str, str]]:
+    out = []
+    for group in (*SLOTS, "task", "llm"):
+        out += [(group, f.stem) for f in sorted((CONF / group).glob("*.yaml"))]
+    return out
+
+
+def composed(*overrides: str):
+    with initialize_config_module(config_module="cogexplore.conf", version_base="1.3"):
+        return compose(config_name="config", overrides=list(overrides))
+
+
+def test_default_config_composes_with_every_slot_and_a_valid_loop_section():
+    cfg = composed()
+    for slot in SLOTS:
+        assert cfg[slot].name in registry.names(slot)
+    loop_config(cfg.loop)
+    task_from_config(cfg.task)
+    assert cfg.time_limit_s == 2700
+
+
+@pytest.mark.parametrize("group,name", conf_files())
+def test_conf_file_composes_and_resolves(group: str, name: str):
+    cfg = composed(f"{group}={name}")
+    node = OmegaConf.to_container(cfg[group], resolve=True)
+    if group in SLOTS:
+        assert node["name"] == name, f"conf/{group}/{name}.yaml must say name: {name}"
+        registry.make_config(group, name, {k: v for k, v in node.items() if k != "name"})
+    elif group == "task":
+        task = task_from_config(node)
+        assert task.name == name
+    elif group == "llm" and node.get("model"):
+        from cogexplore.core.llm import LLMConfig
+        from cogexplore.core.registry import merge_config
+
+        merge_config(LLMConfig, node, where=f"llm={name}")
+
+
+@pytest.mark.parametrize("slot", SLOTS)
+def test_every_builtin_plugin_ships_a_config_file(slot: str):
+    builtins = [s.name for s in registry.specs(slot) if s.distribution == "cogexplore"]
+    missing = [n for n in builtins if not (CONF / slot / f"{n}.yaml").is_file()]
+    assert not missing, f"built-in {slot} plugins without conf/{slot}/<name>.yaml: {missing}"
