@@ -37,6 +37,13 @@ prompts:
   # Directories searched first for prompt templates (a user's own prompts).
   dirs: []
 
+results:
+  # Episode store: one record per finished episode, keyed by a hash of its resolved config; a rerun
+  # skips finished episodes. null = the sweep directory in multirun mode, no store for a single run.
+  store: null
+  # Skip episodes whose record is already in the store.
+  skip_finished: true
+
 output:
   # Write a bird's-eye PNG of the trajectory (when the environment can render one).
   topdown_png: true
@@ -44,6 +51,9 @@ output:
   save_prompts: true
 
 hydra:
+  callbacks:
+    sweep_progress:
+      _target_: cogexplore.core.progress.SweepProgress
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${task.name}_${selector.name}
   sweep:

@@ -3,22 +3,24 @@
 #   bash scripts/install.sh          the package (run episodes)
 #   bash scripts/install.sh --test   the package with its test dependencies
 # torch is pinned to the CPU build 2.13.0 and installed first: an unpinned torch pulls a multi-GB
-# CUDA build. open3d needs libusb at import time; libgomp is needed by its CPU kernels.
+# CUDA build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 extras=""
 [ "${1:-}" = "--test" ] && extras="[test]"
 
-need_apt=()
-for lib in libusb-1.0.so.0 libgomp.so.1; do
-  ldconfig -p 2>/dev/null | grep -q "$lib" || need_apt+=("$lib")
-done
-if [ ${#need_apt[@]} -gt 0 ]; then
+# Debian packages: open3d's shared libraries; for --test also Chromium, which the HTML replay
+# tests drive headless.
+packages=()
+ldconfig -p 2>/dev/null | grep -q libusb-1.0.so.0 || packages+=(libusb-1.0-0)
+ldconfig -p 2>/dev/null | grep -q libgomp.so.1 || packages+=(libgomp1)
+[ -n "$extras" ] && ! command -v chromium >/dev/null && packages+=(chromium)
+if [ ${#packages[@]} -gt 0 ]; then
   sudo=""
   [ "$(id -u)" -ne 0 ] && sudo="sudo"
   $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq libusb-1.0-0 libgomp1 >/dev/null
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${packages[@]}" >/dev/null
 fi
 
 python3 -m venv .venv

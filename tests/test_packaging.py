@@ -7,9 +7,6 @@ test quick, third-party dependencies are borrowed from the running environment t
 
 from __future__ import annotations
 
-import subprocess
-from pathlib import Path
-
 from conftest import REPO, run_in
 
 CHECK = r"""

@@ -6,7 +6,6 @@ from __future__ import annotations
 import subprocess
 
 import pytest
-
 from conftest import REPO, pip_into, run_in
 
 TEMPLATE = REPO / "examples" / "plugin_template"

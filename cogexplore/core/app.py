@@ -31,17 +31,37 @@ def summary_line(result: dict[str, Any]) -> str:
     )
 
 
-def run_from_config(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
-    """Build the pipeline from ``cfg``, run one episode and write its outputs into ``run_dir``."""
+def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = None) -> dict[str, Any]:
+    """Build the pipeline from ``cfg``, run one episode and write its outputs into ``run_dir``.
+
+    With a ``store_dir``, the finished record also goes into that :class:`ResultStore`, and an
+    episode whose key is already there is skipped (its stored record is returned).
+    """
     from cogexplore.core.loop import run_episode
     from cogexplore.core.pipeline import build_pipeline, loop_config, task_from_config
-    from cogexplore.core.results import DecisionLog, write_json_atomic
+    from cogexplore.core.progress import EpisodeProgress
+    from cogexplore.core.results import DecisionLog, ResultStore, episode_key, write_json_atomic
+
+    resolved = OmegaConf.to_container(cfg, resolve=True)
+    key = episode_key(resolved)
+    store = ResultStore(store_dir) if store_dir is not None else None
+    results_cfg = cfg.get("results") or {}
+    if store is not None and results_cfg.get("skip_finished", True):
+        done = store.get(key)
+        if done is not None:
+            return {**done, "skipped": True}
 
     task = task_from_config(cfg.task)
     loop = loop_config(cfg.get("loop"))
     output = cfg.get("output") or {}
     pipeline = build_pipeline(cfg, run_dir)
     decisions = DecisionLog(run_dir / "decisions.jsonl", save_prompts=bool(output.get("save_prompts", True)))
+    progress = EpisodeProgress(f"{task.name}/{pipeline.names.get('selector')}", float(cfg.time_limit_s))
+
+    def on_decision(record: dict[str, Any]) -> None:
+        decisions.write(record)
+        progress.update(record)
+
     try:
         episode = run_episode(
             pipeline,
@@ -49,31 +69,45 @@ def run_from_config(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
             time_limit_s=float(cfg.time_limit_s),
             loop=loop,
             charge_llm_latency=bool(cfg.get("charge_llm_latency", False)),
-            on_decision=decisions.write,
+            on_decision=on_decision,
         )
         if output.get("topdown_png", True):
-            pipeline.env.render_topdown(run_dir / "topdown.png", episode.trajectory)
+            extent = pipeline.env.render_topdown(run_dir / "topdown.png", episode.trajectory)
+            if extent is not None:
+                write_json_atomic(run_dir / "topdown.json", {"extent": [float(v) for v in extent]})
     finally:
+        progress.close()
         decisions.close()
         pipeline.close()
     result = episode.result.to_dict()
-    result["plugins"] = dict(pipeline.names)
+    result.update(plugins=dict(pipeline.names), key=key, run_dir=str(run_dir), config=resolved)
     write_json_atomic(run_dir / "result.json", result)
+    if store is not None:
+        store.put(key, result)
     return result
 
 
 @hydra.main(config_path="pkg://cogexplore.conf", config_name="config", version_base="1.3")
 def hydra_main(cfg: DictConfig) -> None:
     from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
 
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
+    hc = HydraConfig.get()
+    run_dir = Path(hc.runtime.output_dir)
+    store = (cfg.get("results") or {}).get("store")
+    if store is None and hc.mode == RunMode.MULTIRUN:
+        store = hc.sweep.dir
     try:
-        result = run_from_config(cfg, run_dir)
+        result = run_from_config(cfg, run_dir, Path(store) if store else None)
     except CogExploreError as e:
         FAILED_JOBS.append(str(e))
         print(f"cogexplore: error: {e}", file=sys.stderr)
         if _debug():
             raise
+        return
+    if result.get("skipped"):
+        print(f"{result['task']} [{result['selector']}, seed {result['seed']}]: already finished, skipped "
+              f"(record {result['key']} in {result['run_dir']})")
         return
     print(summary_line(result))
     print(f"outputs: {run_dir}")

@@ -3,6 +3,7 @@
 Subcommands that are not Hydra overrides are dispatched here before Hydra sees the arguments:
 
     cogexplore plugins [--check] [SLOT]   list installed plugins (imports nothing unless --check)
+    cogexplore report DIR [--out OUT]      tables, box plots and replays over a sweep directory
 
 Everything else is handed to the Hydra application: ``cogexplore selector=llm task=fe2``,
 ``cogexplore -m seed='range(5)'``, ``cogexplore --help``. Set ``COGEXPLORE_DEBUG=1`` to see full
@@ -16,8 +17,6 @@ import os
 import sys
 
 from cogexplore.core.errors import CogExploreError
-
-SUBCOMMANDS = ("plugins",)
 
 
 def plugins_command(argv: list[str]) -> int:
@@ -59,6 +58,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if argv and argv[0] == "plugins":
             return plugins_command(argv[1:])
+        if argv and argv[0] == "report":
+            from cogexplore.core.report import report_command
+
+            return report_command(argv[1:])
+        # Anything else is a Hydra command line.
         from cogexplore.core import app
 
         sys.argv = [sys.argv[0] if sys.argv else "cogexplore"] + argv

@@ -130,9 +130,16 @@ class EnvironmentBackend(Plugin):
     def ground_truth(self) -> GroundTruth:
         """Evaluation-only knowledge of the current task."""
 
-    def render_topdown(self, path: Path, trajectory: np.ndarray | None = None) -> bool:
-        """Write a bird's-eye PNG of the scene (and trajectory) to ``path``; False if unsupported."""
-        return False
+    def render_topdown(
+        self, path: Path, trajectory: np.ndarray | dict[str, np.ndarray] | None = None
+    ) -> list[float] | None:
+        """Write a bird's-eye PNG of the current scene to ``path``, with a trajectory (or several,
+        labelled, for overlays) drawn on it.
+
+        Returns the world extent ``[xmin, xmax, ymin, ymax]`` the image spans edge to edge (so that
+        replays can draw on it), or None if this environment cannot render.
+        """
+        return None
 
 
 class Mapper(Plugin):

@@ -284,6 +284,7 @@ class _Run:
             "fallback_reason": d.fallback_reason,
             "memory_entry": memory_entry.to_dict() if memory_entry is not None else None,
             "extras": d.extras,
+            "trajectory_index": len(self.trajectory) - 1,
             "events": [],
         }
 

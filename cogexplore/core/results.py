@@ -75,3 +75,53 @@ class DecisionLog:
 
     def close(self) -> None:
         self._f.close()
+
+
+#: Top-level config sections that do not change what an episode does (where it writes, how it logs).
+NON_IDENTITY_KEYS = ("output", "results", "hydra")
+
+
+def episode_key(resolved_cfg: dict[str, Any]) -> str:
+    """A stable identity for an episode: a hash of its resolved config minus output settings.
+
+    Scene, task, every plugin's settings (hence the method and its noise), the LLM, the seed and the
+    time limit all enter it; two runs with the same key do the same thing.
+    """
+    import hashlib
+
+    identity = {k: v for k, v in resolved_cfg.items() if k not in NON_IDENTITY_KEYS}
+    blob = json.dumps(identity, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+class ResultStore:
+    """One JSON record per finished episode, ``<dir>/episodes/<key>.json``, written atomically.
+
+    A record exists only once its episode finished, so a killed sweep leaves no partial record and a
+    rerun runs exactly the episodes that are missing.
+    """
+
+    def __init__(self, directory: Path) -> None:
+        self.dir = Path(directory)
+        self.episodes = self.dir / "episodes"
+
+    def path(self, key: str) -> Path:
+        return self.episodes / f"{key}.json"
+
+    def get(self, key: str) -> dict[str, Any] | None:
+        try:
+            record = json.loads(self.path(key).read_text())
+        except (OSError, ValueError):
+            return None
+        return record if isinstance(record, dict) and record.get("key") == key else None
+
+    def put(self, key: str, record: dict[str, Any]) -> None:
+        write_json_atomic(self.path(key), {**record, "key": key})
+
+    def records(self) -> list[dict[str, Any]]:
+        out = []
+        for p in sorted(self.episodes.glob("*.json")):
+            rec = self.get(p.stem)
+            if rec is not None:
+                out.append(rec)
+        return out

@@ -22,9 +22,9 @@ from cogexplore.core.grid import FREE, OCCUPIED, UNKNOWN, Grid2D
 from cogexplore.core.interfaces import SLOT_BASES, PluginContext, SelectionContext
 from cogexplore.core.registry import Registry, registry as default_registry
 from cogexplore.core.types import (
+    CameraFrame,
     Candidate,
     CandidateKind,
-    CameraFrame,
     Decision,
     Description,
     LidarScan,

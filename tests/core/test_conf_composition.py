@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import cogexplore.conf
 import pytest
 from hydra import compose, initialize_config_module
 from omegaconf import OmegaConf
 
-import cogexplore.conf
 from cogexplore.core.interfaces import SLOTS
 from cogexplore.core.pipeline import loop_config, task_from_config
 from cogexplore.core.registry import registry

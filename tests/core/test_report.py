@@ -1,0 +1,92 @@
+"""The report over a small sweep of test-double episodes: tables, statistics, figures, replays."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+from test_results import episode_cfg
+
+from cogexplore.core.app import run_from_config
+from cogexplore.core.errors import CogExploreError
+from cogexplore.core.interfaces import Selector
+from cogexplore.core.registry import registry
+from cogexplore.core.replay import render_replay
+from cogexplore.core.report import bootstrap_median_ci, load_records, summarise, write_report
+from cogexplore.core.types import Decision
+from cogexplore.testing.doubles import DOUBLES
+
+
+class NearestFirst(Selector):
+    def select(self, context):
+        pick = min(context.candidates, key=lambda c: (c.distance, c.number))
+        return Decision(candidate=pick, justification="nearest")
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    root = tmp_path_factory.mktemp("sweep")
+    for slot, cls in DOUBLES.items():
+        registry.register(slot, "double", cls)
+    registry.register("selector", "nearest_first", NearestFirst)
+    try:
+        for method in ("double", "nearest_first"):
+            for seed in range(3):
+                cfg = episode_cfg(seed=seed, selector={"name": method})
+                run_from_config(cfg, root / f"{method}_{seed}", store_dir=root)
+    finally:
+        for slot in DOUBLES:
+            registry.unregister(slot, "double")
+        registry.unregister("selector", "nearest_first")
+    return root
+
+
+def test_records_load_once_per_episode(sweep):
+    recs = load_records(sweep)
+    assert len(recs) == 6 and len({r["key"] for r in recs}) == 6
+
+
+def test_table_has_one_row_per_task_and_method(sweep):
+    out = write_report(sweep)
+    rows = list(csv.DictReader((out / "table.csv").open()))
+    assert sorted(r["method"] for r in rows) == ["double", "nearest_first"]
+    for r in rows:
+        assert int(r["episodes"]) == 3
+        assert float(r["path_ci_low_m"]) <= float(r["path_median_m"]) <= float(r["path_ci_high_m"])
+    md = (out / "table.md").read_text()
+    assert md.count("\n") == 2 + len(rows) and "two_rooms" in md
+    assert "| two_rooms | double | nearest_first |" in (out / "significance.md").read_text()
+    assert "success" in (out / "failures.md").read_text()
+    png = out / "boxplots_two_rooms.png"
+    assert png.is_file() and png.read_bytes()[:4] == b"\x89PNG"
+    replays = sorted((out / "replays").glob("*.html"))
+    assert len(replays) == 6
+
+
+def test_replay_embeds_every_decision_without_external_resources(sweep):
+    rec = load_records(sweep)[0]
+    decisions = [json.loads(line) for line in open(f"{rec['run_dir']}/decisions.jsonl")]
+    page = render_replay(rec, decisions)
+    assert "http://" not in page.replace("http://www.w3.org/2000/svg", "")
+    assert "https://" not in page
+    start = page.index("const DATA = ") + len("const DATA = ")
+    data = json.loads(page[start : page.index(";\n", start)])
+    assert len(data["decisions"]) == len(decisions)
+    assert data["decisions"][0]["justification"] == decisions[0]["justification"]
+
+
+def test_summary_statistics():
+    lo, hi = bootstrap_median_ci(__import__("numpy").array([10.0, 11.0, 12.0, 13.0, 40.0]))
+    assert 10.0 <= lo <= 12.0 <= hi <= 40.0
+    rows = summarise([
+        {"task": "t", "selector": "a", "path_length_m": p, "direct_path_m": 5.0, "success": s, "timeout": not s,
+         "spl": 0.5 if s else 0.0, "sim_time_s": 10.0}
+        for p, s in ((10.0, True), (20.0, False))
+    ])
+    assert rows[0]["success_rate"] == 0.5 and rows[0]["timeouts"] == 1 and rows[0]["path_mean_m"] == 15.0
+
+
+def test_report_on_a_directory_without_records_names_it(tmp_path):
+    with pytest.raises(CogExploreError, match=str(tmp_path)):
+        load_records(tmp_path)
