@@ -7,7 +7,10 @@ Outputs in Hydra's run directory: ``.hydra/config.yaml`` (the resolved config), 
 from __future__ import annotations
 
 import logging
+import os
+import socket
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +54,7 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
         if done is not None:
             return {**done, "skipped": True}
 
+    started = time.time()
     task = task_from_config(cfg.task)
     loop = loop_config(cfg.get("loop"))
     output = cfg.get("output") or {}
@@ -73,7 +77,7 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
         )
         if output.get("topdown_png", True):
             extent = pipeline.env.render_topdown(run_dir / "topdown.png", episode.trajectory)
-            if extent is not None:
+            if isinstance(extent, (list, tuple)) and len(extent) == 4:
                 write_json_atomic(run_dir / "topdown.json", {"extent": [float(v) for v in extent]})
     finally:
         progress.close()
@@ -81,6 +85,8 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
         pipeline.close()
     result = episode.result.to_dict()
     result.update(plugins=dict(pipeline.names), key=key, run_dir=str(run_dir), config=resolved)
+    # Facts about this particular run, not the episode: excluded from determinism comparisons.
+    result["run"] = {"started": started, "finished": time.time(), "pid": os.getpid(), "host": socket.gethostname()}
     write_json_atomic(run_dir / "result.json", result)
     if store is not None:
         store.put(key, result)

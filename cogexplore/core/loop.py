@@ -12,6 +12,7 @@ never handed to a strategy, except to a selector that declares ``requires_ground
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable
@@ -38,8 +39,12 @@ from cogexplore.core.types import (
 
 #: Consecutive decisions whose waypoint could not be reached before the episode counts as stuck.
 MAX_FAILED_LEGS = 8
-#: Tracks within this distance of the robot after it drove to them count as visited.
-VISITED_RADIUS_M = 1.5
+#: A leg that ends blocked after less than this much motion counts as a failed leg.
+MIN_PROGRESS_M = 0.1
+#: Waypoints the robot failed to reach are withheld from the selector for this many decisions...
+FAILED_MEMORY = 10
+#: ... together with every candidate within this distance of them.
+FAILED_RADIUS_M = 0.75
 
 
 @dataclass
@@ -125,8 +130,11 @@ class _Run:
         return best
 
     # -- driving ---------------------------------------------------------------------------------
-    def drive(self, path_xy: np.ndarray, record: dict[str, Any]) -> None:
-        """Drive along ``path_xy`` in sensing chunks; re-plan to a target detection if one appears."""
+    def drive(self, path_xy: np.ndarray, record: dict[str, Any]) -> float:
+        """Drive along ``path_xy`` in sensing chunks; re-plan to a target detection if one appears.
+
+        Returns the distance driven.
+        """
         path = _from_here(path_xy, self.obs.pose.xyz)
         leg = 0.0
         heading_to_track: int | None = None
@@ -165,6 +173,7 @@ class _Run:
         if heading_to_track is not None and not self.success:
             self.interrupts_to_false_tracks += 1
         record["travelled_m"] = round(leg, 3)
+        return leg
 
     # -- one episode -----------------------------------------------------------------------------
     def run(self) -> Episode:
@@ -183,6 +192,7 @@ class _Run:
 
         description: Description | None = None
         failed_legs = 0
+        failed: list[np.ndarray] = []  # recent waypoints the robot could not reach
         failure_cause: str | None = None
         step = 0
         while not self.success and not self.clock.expired and step < self.loop.max_decisions:
@@ -191,7 +201,7 @@ class _Run:
                 self.charge(description.usage)
                 if step == 0:
                     self.generate_labels(description)
-            candidates = p.candidates.generate(self.obs.pose, p.mapper, p.detector.object_points())
+            candidates = _withhold(p.candidates.generate(self.obs.pose, p.mapper, p.detector.object_points()), failed)
             if not candidates:
                 failure_cause = "exploration exhausted (no reachable candidates)"
                 break
@@ -223,16 +233,20 @@ class _Run:
             path = decision.path
             if path is None:
                 path = plan_path(p.mapper.traversability(), self.obs.pose.xy, np.asarray(decision.candidate.xyz)[:2])
+            driven = 0.0
             if path is None or path.shape[0] < 2:
-                failed_legs += 1
                 record["events"].append({"event": "unreachable"})
-                # Even an unreachable choice costs a little time, so a stuck episode still ends.
+            else:
+                record["planned_m"] = round(path_length(path), 3)
+                record["regret_m"] = self.regret(path, decision.candidate)
+                driven = self.drive(path, record)
+            if driven < MIN_PROGRESS_M and not self.success:
+                failed_legs += 1
+                failed = (failed + [np.asarray(decision.candidate.xyz, dtype=float)])[-FAILED_MEMORY:]
+                # Even a failed leg costs a little time, so a stuck episode still ends.
                 self.clock.advance(1.0)
             else:
                 failed_legs = 0
-                record["planned_m"] = round(path_length(path), 3)
-                record["regret_m"] = self.regret(path, decision.candidate)
-                self.drive(path, record)
             self.emit(record)
             step += 1
             if failed_legs >= MAX_FAILED_LEGS:
@@ -357,6 +371,21 @@ def _check_decision(decision: Decision, candidates: list[Candidate], selector: A
             f"selector {type(selector).__name__} returned a candidate that is not in the list it was given "
             f"(number {decision.candidate.number})"
         )
+
+
+def _withhold(candidates: list[Candidate], failed: list[np.ndarray]) -> list[Candidate]:
+    """Drop candidates near waypoints that just failed, renumbering the rest from 1.
+
+    If that would leave nothing, every candidate is offered again.
+    """
+    if not failed:
+        return candidates
+    bad = np.array([f[:2] for f in failed])
+    keep = [c for c in candidates
+            if np.min(np.linalg.norm(bad - np.asarray(c.xyz[:2]), axis=1)) > FAILED_RADIUS_M]
+    if not keep or len(keep) == len(candidates):
+        return candidates
+    return [dataclasses.replace(c, number=i + 1) for i, c in enumerate(keep)]
 
 
 def _usage_dict(u: LLMUsage) -> dict[str, Any]:

@@ -116,6 +116,31 @@ def test_unreachable_waypoints_end_as_stuck_without_hanging():
     ep, _ = run(reg=reg, candidates={"name": "unreachable"})
     assert not ep.result.success and ep.result.failure_cause.startswith("stuck")
     assert all(d["events"] == [{"event": "unreachable"}] for d in ep.decisions)
+    assert len(ep.decisions) == 8 and ep.result.sim_time_s == 8.0  # each failed leg costs 1 s
+
+
+class TwoPoints(CandidateGenerator):
+    """An unreachable point first, a reachable one second."""
+
+    def generate(self, pose, mapper, objects):
+        return [Candidate(1, CandidateKind.GRAPH, (50.0, 50.0, 0.0), distance=60.0),
+                Candidate(2, CandidateKind.GRAPH, (3.0, 2.0, 0.0), distance=1.0)]
+
+
+class First(Selector):
+    def select(self, context):
+        return Decision(candidate=context.candidates[0])
+
+
+def test_a_waypoint_that_failed_is_withheld_from_the_next_decisions():
+    reg = double_registry()
+    reg.register("candidates", "two", TwoPoints)
+    reg.register("selector", "first", First)
+    ep, _ = run(reg=reg, candidates={"name": "two"}, selector={"name": "first"}, loop=LoopConfig(max_decisions=3))
+    first, second = ep.decisions[:2]
+    assert first["events"] == [{"event": "unreachable"}] and len(first["candidates"]) == 2
+    assert [c["xyz"][:2] for c in second["candidates"]] == [[3.0, 2.0]]
+    assert second["candidates"][0]["number"] == 1 and second["travelled_m"] > 0
 
 
 def test_no_candidates_ends_as_exhausted():
