@@ -7,7 +7,7 @@ test quick, third-party dependencies are borrowed from the running environment t
 
 from __future__ import annotations
 
-from conftest import REPO, run_in
+from venv_helpers import REPO, run_in
 
 CHECK = r"""
 import importlib.resources as res, json, sys

@@ -6,7 +6,7 @@ from __future__ import annotations
 import subprocess
 
 import pytest
-from conftest import REPO, pip_into, run_in
+from venv_helpers import REPO, pip_into, run_in
 
 TEMPLATE = REPO / "examples" / "plugin_template"
 

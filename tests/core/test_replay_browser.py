@@ -6,7 +6,6 @@ from __future__ import annotations
 import shutil
 
 import pytest
-from test_report import sweep  # noqa: F401  (module-scoped fixture: a small sweep of double episodes)
 
 from cogexplore.core.replay import write_replay
 from cogexplore.core.report import load_records
@@ -19,7 +18,7 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
          "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
 
-def test_replay_steps_through_decisions_in_chromium(sweep, tmp_path):  # noqa: F811
+def test_replay_steps_through_decisions_in_chromium(sweep, tmp_path):
     sync_api = pytest.importorskip("playwright.sync_api")
     record = max(load_records(sweep), key=lambda r: r["decisions"])
     assert record["decisions"] >= 3

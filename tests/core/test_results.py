@@ -4,27 +4,12 @@ from __future__ import annotations
 
 import json
 
-from omegaconf import OmegaConf
+from double_episodes import episode_cfg, register_doubles
 
 from cogexplore.core.app import run_from_config
 from cogexplore.core.registry import registry
 from cogexplore.core.results import ResultStore, episode_key, write_json_atomic
-from cogexplore.testing.doubles import DEFAULT_TASK, DOUBLES, double_config
-
-
-def task_cfg():
-    return {"name": DEFAULT_TASK.name, "scene": DEFAULT_TASK.scene, "query": DEFAULT_TASK.query,
-            "target": DEFAULT_TASK.target, "start": {"x": 2.0, "y": 2.0}, "labels": DEFAULT_TASK.labels}
-
-
-def episode_cfg(**overrides):
-    return OmegaConf.create(double_config(task=task_cfg(), time_limit_s=2700, loop={}, output={}, results={},
-                                          **overrides))
-
-
-def register_doubles():
-    for slot, cls in DOUBLES.items():
-        registry.register(slot, "double", cls)
+from cogexplore.testing.doubles import DOUBLES
 
 
 def test_key_ignores_output_settings_but_not_what_the_episode_does():
