@@ -39,6 +39,8 @@ from cogexplore.core.types import (
 
 #: Consecutive decisions whose waypoint could not be reached before the episode counts as stuck.
 MAX_FAILED_LEGS = 8
+#: The shortest motion between two sensing steps.
+MIN_CHUNK_M = 0.05
 #: A leg that ends blocked after less than this much motion counts as a failed leg.
 MIN_PROGRESS_M = 0.1
 #: Waypoints the robot failed to reach are withheld from the selector for this many decisions...
@@ -130,16 +132,19 @@ class _Run:
         return best
 
     # -- driving ---------------------------------------------------------------------------------
-    def drive(self, path_xy: np.ndarray, record: dict[str, Any]) -> float:
-        """Drive along ``path_xy`` in sensing chunks; re-plan to a target detection if one appears.
-
-        Returns the distance driven.
+    def drive(self, path_xy: np.ndarray, record: dict[str, Any], interruptible: bool = True) -> float:
+        """Drive along ``path_xy`` in sensing chunks; re-plan to a target detection if one appears
+        (unless not ``interruptible``). Returns the distance driven.
         """
         path = _from_here(path_xy, self.obs.pose.xyz)
         leg = 0.0
-        heading_to_track: int | None = None
+        heading_to_track: int | None = None if interruptible else -1
         while path.shape[0] >= 2 and not self.success and not self.clock.expired:
-            move = self.p.env.move_along(path, self.loop.sense_every_m)
+            # No path into the success region is shorter than its geodesic distance, so sensing no
+            # later than that catches the moment the target is reached instead of overshooting it.
+            to_goal = self.gt.geodesic_distance(self.obs.pose.xyz)
+            chunk = min(self.loop.sense_every_m, max(MIN_CHUNK_M, to_goal + 0.01))
+            move = self.p.env.move_along(path, chunk)
             self.travelled_m += move.distance_m
             leg += move.distance_m
             self.clock.advance(move.elapsed_s)
@@ -170,7 +175,7 @@ class _Run:
                         continue
             if move.reached_end or (self.loop.max_leg_m > 0 and leg >= self.loop.max_leg_m):
                 break
-        if heading_to_track is not None and not self.success:
+        if heading_to_track is not None and heading_to_track >= 0 and not self.success:
             self.interrupts_to_false_tracks += 1
         record["travelled_m"] = round(leg, 3)
         return leg
@@ -239,7 +244,8 @@ class _Run:
             else:
                 record["planned_m"] = round(path_length(path), 3)
                 record["regret_m"] = self.regret(path, decision.candidate)
-                driven = self.drive(path, record)
+                # A selector that supplies its own complete path (the oracle) is not interrupted.
+                driven = self.drive(path, record, interruptible=decision.path is None)
             if driven < MIN_PROGRESS_M and not self.success:
                 failed_legs += 1
                 failed = (failed + [np.asarray(decision.candidate.xyz, dtype=float)])[-FAILED_MEMORY:]

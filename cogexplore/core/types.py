@@ -246,7 +246,7 @@ class Decision:
     """A selector's choice of the next waypoint, with everything needed to explain it later.
 
     ``path`` lets a privileged selector (the oracle) hand the loop a ready path instead of a
-    candidate to plan to.
+    candidate to plan to; the loop follows such a path without target-detection interrupts.
     """
 
     candidate: Candidate
