@@ -1,0 +1,1 @@
+"""Describer plugins: VQA-style scene descriptions (the paper's D)."""

@@ -1,0 +1,1 @@
+"""Detector plugins: open-vocabulary detection, 3D projection and track fusion."""
