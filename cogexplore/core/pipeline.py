@@ -129,14 +129,10 @@ def make_context(cfg: Mapping[str, Any], seed: int, run_dir: Path | None) -> Plu
 
         llm = make_llm(llm_cfg)
         family = getattr(llm, "family", "default") or "default"
-    prompts = None
+    from cogexplore.core.prompts import PromptLibrary
+
     prompt_cfg = _plain(cfg.get("prompts")) or {}
-    try:
-        from cogexplore.core.prompts import PromptLibrary
-    except ImportError:  # the prompt layer is optional until a plugin needs it
-        PromptLibrary = None  # type: ignore[assignment]
-    if PromptLibrary is not None:
-        prompts = PromptLibrary(list(prompt_cfg.get("dirs") or []), family=family)
+    prompts = PromptLibrary(list(prompt_cfg.get("dirs") or []), family=family)
     return PluginContext(seed=seed, llm=llm, prompts=prompts, run_dir=run_dir)
 
 

@@ -1,0 +1,1 @@
+"""Memories: what the selector remembers of its own past decisions."""

@@ -1,0 +1,1 @@
+"""Selectors: strategies that pick the next waypoint from the candidates."""

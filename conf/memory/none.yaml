@@ -1,0 +1,2 @@
+# No memory: the selector sees no past decisions.
+name: none
