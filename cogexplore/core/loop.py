@@ -230,7 +230,7 @@ class _Run:
             self.charge(decision.usage)
             if decision.fallback_reason:
                 self.fallbacks += 1
-            memory_entry = p.memory.record(decision, context)
+            memory_entry = self.record_memory(decision, context)
             self.clock.advance(self.loop.decision_overhead_s)
             record = self.decision_record(step, context, decision, memory_entry)
             self.interrupt = None
@@ -260,6 +260,18 @@ class _Run:
                 break
 
         return self.finish(step, initial_distance, failure_cause, wall0)
+
+    def record_memory(self, decision: Decision, context: SelectionContext) -> Any:
+        """Let the memory keep the decision, charging whatever LLM calls it made (compression)."""
+        llm = self.p.context.llm
+        before = dataclasses.replace(llm.total_usage) if llm is not None and hasattr(llm, "total_usage") else None
+        entry = self.p.memory.record(decision, context)
+        if before is not None:
+            spent = dataclasses.replace(llm.total_usage)
+            for f in dataclasses.fields(LLMUsage):
+                setattr(spent, f.name, getattr(spent, f.name) - getattr(before, f.name))
+            self.charge(spent)
+        return entry
 
     def generate_labels(self, description: Description) -> None:
         if self.p.context.llm is None:
