@@ -86,7 +86,7 @@ class PluginContract:
         self.registry.make_config(self.slot, self.plugin_name, {k: v for k, v in node.items() if k != "name"})
 
 
-def box_room_scan(origin_xy: tuple[float, float] = (2.0, 2.0), size: float = 6.0, beams: int = 8, azimuths: int = 180) -> LidarScan:
+def box_room_scan(origin_xy: tuple[float, float] = (2.0, 2.0), size: float = 6.0, beams: int = 9, azimuths: int = 180) -> LidarScan:
     """An analytic lidar scan of a size × size square room with 2.5 m walls (floor at z = 0)."""
     ox, oy = origin_xy
     oz = 0.5

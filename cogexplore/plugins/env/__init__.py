@@ -1,0 +1,1 @@
+"""Environment backends (the ``env`` slot)."""
