@@ -1,0 +1,166 @@
+"""Mapping and candidate-generation benchmark (issue 4).
+
+1. Integration throughput of ``mapper=voxel`` and ``mapper=octomap`` on identical scans
+   (16 beams × 900 azimuths, an office floor, indoor ranges), their ratio, and how well the two
+   maps agree over the observed region.
+2. One decision's on-board work at Office-2 scale after a long exploration (map mostly known):
+   integrate one scan, refresh the traversability view, generate candidates, plan a path to one.
+
+Run: ``python benchmarks/bench_mapping.py [--quick]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+from cogexplore.core.grid import FREE
+from cogexplore.core.planning import plan_path, shortest_path_tree
+from cogexplore.core.types import ObjectPoint, Pose
+from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates
+from cogexplore.plugins.mapper import synthetic
+from cogexplore.plugins.mapper.voxel import VoxelMapper
+
+OFFSET = np.array([0.037, 0.021, 0.013] * 2)  # keep surfaces off voxel boundaries
+LIDAR_Z = 0.5
+
+
+def exploration_poses(
+    width: float, depth: float, room_width: float, corridor: float, step: float
+) -> list[np.ndarray]:
+    """A tour: along the corridor, then into every room (two stops each)."""
+    y_lo = (depth - corridor) / 2.0
+    yc = y_lo + corridor / 2.0
+    poses = [np.array([x, yc]) for x in np.arange(1.5, width - 1.0, step)]
+    for x0 in np.arange(0.0, width - room_width + 1e-6, room_width):
+        xc = x0 + room_width / 2.0
+        for y in (y_lo - 1.2, y_lo / 2.0, depth - (depth - y_lo - corridor) / 2.0, y_lo + corridor + 1.2):
+            poses.append(np.array([xc, y]))
+    return poses
+
+
+def make_scans(world: np.ndarray, poses: list[np.ndarray], max_range: float, seed: int = 0):
+    rng = np.random.default_rng(seed)
+    return [
+        synthetic.scan(
+            world, np.array([p[0], p[1], LIDAR_Z]) + OFFSET[:3], max_range=max_range, noise_m=0.01, rng=rng
+        )
+        for p in poses
+    ]
+
+
+def throughput(scans, quick: bool) -> None:
+    print("== 1. integration throughput (identical scans, 0.1 m voxels) ==")
+    rays = sum(s.ranges.size for s in scans)
+    finite = np.concatenate([s.ranges[np.isfinite(s.ranges)] for s in scans])
+    print(
+        f"scans: {len(scans)} × {scans[0].shape[0]} beams × {scans[0].shape[1]} azimuths = {rays} rays; "
+        f"returns {finite.size / rays:.1%}, median range {np.median(finite):.1f} m"
+    )
+    results = {}
+    mappers = {"voxel": VoxelMapper}
+    try:
+        from cogexplore.plugins.mapper.octomap import OctoMapMapper
+
+        mappers["octomap"] = OctoMapMapper
+    except Exception as e:  # pragma: no cover - reported, not fatal
+        print(f"octomap unavailable: {e}")
+    built = {}
+    for name, cls in mappers.items():
+        best = float("inf")
+        for _ in range(1 if quick else 2):
+            m = cls()
+            t0 = time.perf_counter()
+            for s in scans:
+                m.integrate(s)
+            best = min(best, time.perf_counter() - t0)
+        built[name] = m
+        results[name] = rays / best
+        print(f"{name:8s}: {best * 1e3 / len(scans):7.1f} ms/scan  {results[name] / 1e3:8.0f} k points/s")
+    if "octomap" in results:
+        print(f"ratio voxel/octomap: {results['voxel'] / results['octomap']:.1f}× (target ≥ 5×)")
+        a, b = built["voxel"], built["octomap"]
+        ga = a.traversability()
+        rng = np.random.default_rng(0)
+        x0, y0 = ga.origin
+        x1, y1 = x0 + ga.shape[1] * ga.resolution, y0 + ga.shape[0] * ga.resolution
+        pts = np.column_stack(
+            [rng.uniform(x0, x1, 400_000), rng.uniform(y0, y1, 400_000), rng.uniform(-0.3, 3.0, 400_000)]
+        )
+        qa, qb = a.query(pts), b.query(pts)
+        obs = (qa >= 0) | (qb >= 0)
+        print(
+            f"3D agreement over the observed region: {(qa[obs] == qb[obs]).mean():.4f} "
+            f"({obs.sum()} of 400000 random voxels observed)"
+        )
+        gb = b.traversability()
+        print(f"2D traversability agreement: {(ga.cells == gb.cells).mean():.4f}")
+
+
+def decision_timing(world: np.ndarray, scans, probe_scans, quick: bool) -> None:
+    print("== 2. one decision at Office-2 scale, map mostly known ==")
+    mapper = VoxelMapper()
+    for s in scans:
+        mapper.integrate(s)
+    grid = mapper.traversability()
+    free_m2 = (grid.cells == FREE).sum() * grid.resolution**2
+    print(
+        f"map: {grid.shape[1]} × {grid.shape[0]} cells at {grid.resolution} m, free floor {free_m2:.0f} m², "
+        f"after {len(scans)} scans"
+    )
+    gen = GBPlannerCandidates()
+    rng = np.random.default_rng(1)
+    t_int, t_trav, t_search, t_gen, t_plan, t_tot, n_cands = [], [], [], [], [], [], []
+    for i, s in enumerate(probe_scans):
+        pose = Pose(float(s.origin[0]), float(s.origin[1]))
+        obj = [ObjectPoint(1, "chair", np.array([pose.x + 3.0, pose.y + 1.0, 0.5]), 0.7)]
+        t0 = time.perf_counter()
+        mapper.integrate(s)
+        t1 = time.perf_counter()
+        g = mapper.traversability()
+        t2 = time.perf_counter()
+        shortest_path_tree(g, pose.xy)  # the search generate() would start with (cached per grid)
+        t_s = time.perf_counter()
+        cands = gen.generate(pose, mapper, obj)
+        t3 = time.perf_counter()
+        goal = cands[int(rng.integers(len(cands)))] if cands else None
+        if goal is not None:
+            plan_path(g, pose.xy, np.asarray(goal.xyz[:2]))
+        t4 = time.perf_counter()
+        if i == 0:
+            continue  # warm-up
+        t_int.append(t1 - t0), t_trav.append(t2 - t1), t_search.append(t_s - t2), t_gen.append(t3 - t_s)
+        t_plan.append(t4 - t3)
+        t_tot.append(t4 - t0), n_cands.append(len(cands))
+    med = lambda v: statistics.median(v) * 1e3  # noqa: E731
+    print(f"decisions: {len(t_tot)}, candidates per decision (median): {statistics.median(n_cands):.0f}")
+    print(
+        f"median ms  integrate {med(t_int):.1f} | traversability {med(t_trav):.1f} | search {med(t_search):.1f} "
+        f"| candidates {med(t_gen):.1f} | plan {med(t_plan):.1f} | total {med(t_tot):.1f} (target ≤ 20)"
+    )
+    print(f"           without the scan integration: {med([a - b for a, b in zip(t_tot, t_int)]):.1f}")
+    print("(search = the shortest-path tree from the robot, shared by the candidates and the plan)")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="fewer scans (smoke run)")
+    args = ap.parse_args()
+    width, depth, room, corridor = 60.0, 34.0, 6.5, 3.0
+    world = synthetic.office_world(width, depth, room, corridor) + OFFSET
+    poses = exploration_poses(width, depth, room, corridor, step=2.0 if not args.quick else 6.0)
+    t0 = time.perf_counter()
+    scans = make_scans(world, poses, max_range=30.0)
+    rng = np.random.default_rng(5)
+    probe = [poses[i] + rng.normal(0, 0.3, 2) for i in rng.integers(0, len(poses), 8 if args.quick else 25)]
+    probe_scans = make_scans(world, probe, max_range=30.0, seed=1)
+    print(f"(simulated {len(scans) + len(probe_scans)} scans in {time.perf_counter() - t0:.1f} s)")
+    throughput(scans[: 10 if args.quick else 40], args.quick)
+    decision_timing(world, scans, probe_scans, args.quick)
+
+
+if __name__ == "__main__":
+    main()
