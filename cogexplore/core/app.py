@@ -76,9 +76,10 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
             on_decision=on_decision,
         )
         if output.get("topdown_png", True):
-            extent = pipeline.env.render_topdown(run_dir / "topdown.png", episode.trajectory)
+            pipeline.env.render_topdown(run_dir / "topdown.png", episode.trajectory)
+            extent = pipeline.env.render_topdown(run_dir / "map.png", None, bare=True)
             if isinstance(extent, (list, tuple)) and len(extent) == 4:
-                write_json_atomic(run_dir / "topdown.json", {"extent": [float(v) for v in extent]})
+                write_json_atomic(run_dir / "map.json", {"extent": [float(v) for v in extent], "image": "map.png"})
     finally:
         progress.close()
         decisions.close()

@@ -131,13 +131,13 @@ class EnvironmentBackend(Plugin):
         """Evaluation-only knowledge of the current task."""
 
     def render_topdown(
-        self, path: Path, trajectory: np.ndarray | dict[str, np.ndarray] | None = None
+        self, path: Path, trajectory: np.ndarray | dict[str, np.ndarray] | None = None, bare: bool = False
     ) -> list[float] | None:
         """Write a bird's-eye PNG of the current scene to ``path``, with a trajectory (or several,
-        labelled, for overlays) drawn on it.
+        labelled, for overlays) drawn on it. ``bare``: the map alone, edge to edge, no decorations.
 
-        Returns the world extent ``[xmin, xmax, ymin, ymax]`` the image spans edge to edge (so that
-        replays can draw on it), or None if this environment cannot render.
+        Returns the world extent ``[xmin, xmax, ymin, ymax]`` that a bare image spans edge to edge
+        (replays draw on it), or None if this environment cannot render.
         """
         return None
 

@@ -130,14 +130,15 @@ def _extent(trajectory: list[list[float]], decisions: list[dict[str, Any]], marg
     return [min(xs) - margin, max(xs) + margin, min(ys) - margin, max(ys) + margin]
 
 
-def render_replay(result: dict[str, Any], decisions: list[dict[str, Any]], topdown_png: Path | None = None,
-                  topdown_extent: list[float] | None = None) -> str:
-    """The replay page for one episode as an HTML string."""
+def render_replay(result: dict[str, Any], decisions: list[dict[str, Any]], map_png: Path | None = None,
+                  map_extent: list[float] | None = None) -> str:
+    """The replay page for one episode as an HTML string; ``map_png`` is a bare map spanning
+    ``map_extent`` ([xmin, xmax, ymin, ymax]) edge to edge."""
     image = None
     extent = _extent(result.get("trajectory") or [], decisions)
-    if topdown_png is not None and topdown_png.is_file() and topdown_extent:
-        image = "data:image/png;base64," + base64.b64encode(topdown_png.read_bytes()).decode()
-        extent = list(topdown_extent)
+    if map_png is not None and map_png.is_file() and map_extent:
+        image = "data:image/png;base64," + base64.b64encode(map_png.read_bytes()).decode()
+        extent = list(map_extent)
     data = {
         "extent": extent,
         "image": image,
@@ -172,10 +173,11 @@ def write_replay(result: dict[str, Any], out_path: Path) -> Path | None:
     decisions = load_decisions(run_dir)
     if not decisions:
         return None
-    extent_file = run_dir / "topdown.json"
-    extent = json.loads(extent_file.read_text()).get("extent") if extent_file.is_file() else None
+    meta_file = run_dir / "map.json"
+    meta = json.loads(meta_file.read_text()) if meta_file.is_file() else {}
+    image = run_dir / meta.get("image", "map.png")
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    out_path.write_text(render_replay(result, decisions, run_dir / "topdown.png", extent))
+    out_path.write_text(render_replay(result, decisions, image, meta.get("extent")))
     return out_path
 
 

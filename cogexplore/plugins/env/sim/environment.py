@@ -248,13 +248,14 @@ class SimEnvironment(EnvironmentBackend):
         assert self.world is not None
         return self.world.grid
 
-    def render_topdown(self, path: Path, trajectory: np.ndarray | None = None) -> bool:
+    def render_topdown(self, path: Path, trajectory=None, bare: bool = False) -> list[float] | None:
         if self.world is None:
-            return False
+            return None
         targets = [o.id for o in self.world.objects if self.task is not None and o.cls == self.task.target]
         title = self.world.scene.name
         if self.task is not None:
             title = f"{self.world.scene.name} — {self.task.name}: {self.task.query}"
         render_world(self.world, Path(path), targets=targets, start=self.task.start if self.task else None,
-                     trajectory=trajectory, title=title)
-        return True
+                     trajectory=trajectory, title=title, bare=bare)
+        x0, y0, x1, y1 = self.world.bounds
+        return [float(x0), float(x1), float(y0), float(y1)]

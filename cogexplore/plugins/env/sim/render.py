@@ -18,13 +18,20 @@ ROOM_TINTS = {
 
 
 def render_world(world: World, path: Path, *, targets: list[str] | None = None, start=None,
-                 trajectory: np.ndarray | None = None, title: str | None = None, dpi: int = 110) -> Path:
-    """Draw ``world`` to ``path`` (PNG). ``targets``: ids of objects to highlight; ``start``: Pose."""
+                 trajectory: np.ndarray | dict[str, np.ndarray] | None = None, title: str | None = None,
+                 dpi: int = 110, bare: bool = False) -> Path:
+    """Draw ``world`` to ``path`` (PNG). ``targets``: ids of objects to highlight; ``start``: Pose.
+
+    ``trajectory`` is one path or several labelled ones (overlays in reports). ``bare`` draws the
+    map alone, edge to edge over ``world.bounds`` (no axes, legend or title), for replays that
+    draw on top of it.
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
-    from matplotlib.patches import Circle, Polygon, Rectangle
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, Patch, Polygon, Rectangle
     from matplotlib.transforms import Affine2D
 
     x0, y0, x1, y1 = world.bounds
@@ -65,17 +72,32 @@ def render_world(world: World, path: Path, *, targets: list[str] | None = None, 
             ax.plot([o.x], [o.y], marker="*", color="red", ms=11, mec="black", mew=0.5, zorder=8)
             ax.annotate(o.cls, (o.x, o.y), xytext=(6, 6), textcoords="offset points", fontsize=7, color="red",
                         zorder=8)
-    if trajectory is not None and len(trajectory) > 0:
-        tr = np.asarray(trajectory)
-        ax.plot(tr[:, 0], tr[:, 1], color="#1f4fd8", lw=1.3, zorder=9, label="trajectory")
-        ax.plot([tr[-1, 0]], [tr[-1, 1]], marker="o", color="#1f4fd8", ms=5, zorder=9)
+    paths = trajectory if isinstance(trajectory, dict) else {"trajectory": trajectory}
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"] if len(paths) > 1 else ["#1f4fd8"]
+    traj_handles = []
+    for k, (label, tr) in enumerate(paths.items()):
+        if tr is None or len(tr) == 0:
+            continue
+        tr = np.asarray(tr)
+        col = colours[k % len(colours)]
+        ax.plot(tr[:, 0], tr[:, 1], color=col, lw=1.3, zorder=9, alpha=0.85 if len(paths) > 1 else 1.0)
+        ax.plot([tr[-1, 0]], [tr[-1, 1]], marker="o", color=col, ms=5, zorder=9)
+        traj_handles.append(Line2D([], [], color=col, lw=1.3, label=label))
     if start is not None:
         ax.plot([start.x], [start.y], marker="o", color="#10a010", ms=8, mec="black", mew=0.6, zorder=10)
         ax.arrow(start.x, start.y, 0.9 * math.cos(start.yaw), 0.9 * math.sin(start.yaw), width=0.08,
                  color="#10a010", zorder=10, length_includes_head=True)
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
-
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if bare:
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
+        ax.set_position((0.0, 0.0, 1.0, 1.0))
+        ax.set_axis_off()
+        fig.set_size_inches(fig_w, fig_w * aspect)
+        fig.savefig(path, dpi=dpi)
+        plt.close(fig)
+        return path
     handles = [Patch(facecolor=c, edgecolor="#999999", label=t) for t, c in seen_types.items()]
     handles += [Line2D([], [], color="#222222", lw=1.4, label="wall"),
                 Line2D([], [], color="#2aa8d8", lw=2.2, label="glass")]
@@ -83,6 +105,8 @@ def render_world(world: World, path: Path, *, targets: list[str] | None = None, 
         handles.append(Line2D([], [], marker="*", color="red", ls="none", label="target"))
     if start is not None:
         handles.append(Line2D([], [], marker="o", color="#10a010", ls="none", label="start"))
+    if len(traj_handles) > 1:
+        handles += traj_handles
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=7, frameon=False)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
@@ -91,8 +115,6 @@ def render_world(world: World, path: Path, *, targets: list[str] | None = None, 
     ax.set_ylabel("y (m)", fontsize=8)
     ax.tick_params(labelsize=7)
     ax.set_title(title or world.scene.name, fontsize=9)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=dpi, bbox_inches="tight")
     plt.close(fig)
     return path
