@@ -134,9 +134,21 @@ def test_render_topdown_writes_png(write_scene, tmp_path):
     env.reset(load_task_file(REPO / "conf/task/fe1.yaml"))
     out = tmp_path / "top.png"
     traj = np.array([[3.25, 12.15], [6.5, 10.0], [20.0, 9.2]])
-    assert env.render_topdown(out, traj) is True
+    extent = env.render_topdown(out, traj)
     data = out.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
+    x0, y0, x1, y1 = env.world.bounds
+    assert extent == [x0, x1, y0, y1]
+
+
+def test_bare_map_spans_the_scene_bounds_edge_to_edge(write_scene, tmp_path):
+    import matplotlib.image as mpimg
+
+    env = build_env()
+    env.reset(load_task_file(REPO / "conf/task/fe1.yaml"))
+    x0, x1, y0, y1 = env.render_topdown(tmp_path / "map.png", None, bare=True)
+    h, w = mpimg.imread(tmp_path / "map.png").shape[:2]
+    assert abs(w / h - (x1 - x0) / (y1 - y0)) < 0.02  # no margins: the aspect is the scene's
 
 
 def test_procedural_scene_by_name_with_automatic_start():
