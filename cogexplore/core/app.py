@@ -41,10 +41,11 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
     episode whose key is already there is skipped (its stored record is returned).
     """
     from cogexplore.core.loop import run_episode
-    from cogexplore.core.pipeline import build_pipeline, loop_config, task_from_config
+    from cogexplore.core.pipeline import build_pipeline, episode_settings, loop_config, task_from_config
     from cogexplore.core.progress import EpisodeProgress
     from cogexplore.core.results import DecisionLog, ResultStore, episode_key, write_json_atomic
 
+    settings = episode_settings(cfg)
     resolved = OmegaConf.to_container(cfg, resolve=True)
     key = episode_key(resolved)
     store = ResultStore(store_dir) if store_dir is not None else None
@@ -60,7 +61,7 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
     output = cfg.get("output") or {}
     pipeline = build_pipeline(cfg, run_dir)
     decisions = DecisionLog(run_dir / "decisions.jsonl", save_prompts=bool(output.get("save_prompts", True)))
-    progress = EpisodeProgress(f"{task.name}/{pipeline.names.get('selector')}", float(cfg.time_limit_s))
+    progress = EpisodeProgress(f"{task.name}/{pipeline.names.get('selector')}", settings.time_limit_s)
 
     def on_decision(record: dict[str, Any]) -> None:
         decisions.write(record)
@@ -70,9 +71,9 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
         episode = run_episode(
             pipeline,
             task,
-            time_limit_s=float(cfg.time_limit_s),
+            time_limit_s=settings.time_limit_s,
             loop=loop,
-            charge_llm_latency=bool(cfg.get("charge_llm_latency", False)),
+            charge_llm_latency=settings.charge_llm_latency,
             on_decision=on_decision,
         )
         if output.get("topdown_png", True):
@@ -104,13 +105,21 @@ def hydra_main(cfg: DictConfig) -> None:
     store = (cfg.get("results") or {}).get("store")
     if store is None and hc.mode == RunMode.MULTIRUN:
         store = hc.sweep.dir
+    failures = os.environ.get(FAILURES_ENV)
+    marker = Path(failures) / f"{os.getpid()}-{time.time_ns()}.txt" if failures else None
     try:
         result = run_from_config(cfg, run_dir, Path(store) if store else None)
-    except CogExploreError as e:
-        FAILED_JOBS.append(str(e))
-        print(f"cogexplore: error: {e}", file=sys.stderr)
+    except Exception as e:
         if _debug():
             raise
+        message = str(e) if isinstance(e, CogExploreError) else _unexpected(e)
+        FAILED_JOBS.append(message)
+        print(f"cogexplore: error: {message}", file=sys.stderr)
+        if marker is not None:  # the CLI's exit status must see failures in launcher worker processes
+            try:
+                marker.write_text(message + "\n", encoding="utf-8")
+            except OSError:
+                pass
         return
     if result.get("skipped"):
         print(f"{result['task']} [{result['selector']}, seed {result['seed']}]: already finished, skipped "
@@ -118,6 +127,17 @@ def hydra_main(cfg: DictConfig) -> None:
         return
     print(summary_line(result))
     print(f"outputs: {run_dir}")
+
+
+#: The CLI names a directory here; a failed job writes its message into it, so that the exit status
+#: also sees failures in launcher worker processes (joblib, Ray), which inherit the environment.
+FAILURES_ENV = "COGEXPLORE_FAILURES_DIR"
+
+
+def _unexpected(error: BaseException) -> str:
+    """One line for an error that is not one of ours (a bug, or a plugin that broke its contract)."""
+    first = next((ln.strip() for ln in str(error).splitlines() if ln.strip()), "")
+    return f"unexpected {type(error).__name__}: {first} (set COGEXPLORE_DEBUG=1 to see the traceback)"
 
 
 def _debug() -> bool:

@@ -15,8 +15,17 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import tempfile
+from pathlib import Path
 
 from cogexplore.core.errors import CogExploreError
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line (naming the bad argument), exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def plugins_command(argv: list[str]) -> int:
@@ -24,7 +33,7 @@ def plugins_command(argv: list[str]) -> int:
     from cogexplore.core.interfaces import SLOTS
     from cogexplore.core.registry import registry
 
-    parser = argparse.ArgumentParser(prog="cogexplore plugins", description=plugins_command.__doc__)
+    parser = OneLineParser(prog="cogexplore plugins", description=plugins_command.__doc__)
     parser.add_argument("slot", nargs="?", choices=SLOTS, help="only this slot")
     parser.add_argument("--check", action="store_true", help="import each plugin and report whether it loads")
     args = parser.parse_args(argv)
@@ -52,9 +61,51 @@ def plugins_command(argv: list[str]) -> int:
     return 1 if failures else 0
 
 
+def one_line(error: BaseException) -> str:
+    """A Hydra/OmegaConf error (often several lines: a message, a list of options, the search path)
+    as one line that still names the culprit."""
+    from hydra.errors import OverrideParseException
+
+    text = str(error)
+    cause = error.__cause__
+    if cause is not None and type(cause).__module__.startswith("omegaconf") and str(cause) not in text:
+        text += "\n" + str(cause)
+    parts: list[str] = []
+    options: list[str] = []
+    for raw in text.splitlines():
+        line = raw.strip()
+        if not line or line.startswith("See https://hydra.cc"):
+            continue
+        if line.startswith("Config search path"):
+            break
+        if line.startswith(("full_key:", "object_type=", "reference_type=")):
+            continue
+        if raw.startswith("\t"):
+            options.append(line)
+            continue
+        if options:
+            parts[-1] += " " + ", ".join(options)
+            options = []
+        parts.append(line.rstrip(".;"))
+    if options and parts:
+        parts[-1] += " " + ", ".join(options)
+    message = "; ".join(parts) or type(error).__name__
+    if isinstance(error, OverrideParseException) and error.override not in message:
+        message = f"override '{error.override}': {message}"
+    return message
+
+
+def _hydra_error_types() -> tuple[type, ...]:
+    from hydra.errors import HydraException
+    from omegaconf.errors import OmegaConfBaseException
+
+    return (HydraException, OmegaConfBaseException)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = os.environ.get("COGEXPLORE_DEBUG", "") not in ("", "0")
+    user_full_error = os.environ.get("HYDRA_FULL_ERROR", "") not in ("", "0")
     try:
         if argv and argv[0] == "plugins":
             return plugins_command(argv[1:])
@@ -66,10 +117,61 @@ def main(argv: list[str] | None = None) -> int:
         from cogexplore.core import app
 
         sys.argv = [sys.argv[0] if sys.argv else "cogexplore"] + argv
-        app.hydra_main()
-        return 1 if app.FAILED_JOBS else 0
+        # Hydra prints its errors over several lines (with a traceback for errors in the job):
+        # have it raise them instead, so that they reach the user as one line below.
+        os.environ["HYDRA_FULL_ERROR"] = "1"
+        with tempfile.TemporaryDirectory(prefix="cogexplore-failures-") as failures:
+            os.environ[app.FAILURES_ENV] = failures
+            try:
+                app.hydra_main()
+            finally:
+                os.environ.pop(app.FAILURES_ENV, None)
+                if not user_full_error:
+                    os.environ.pop("HYDRA_FULL_ERROR", None)
+            failed_elsewhere = any(Path(failures).iterdir())
+        return 1 if app.FAILED_JOBS or failed_elsewhere else 0
     except CogExploreError as e:
         if debug:
             raise
         print(f"cogexplore: error: {e}", file=sys.stderr)
         return 1
+    except Exception as e:
+        if debug or user_full_error:
+            raise
+        if isinstance(e, _hydra_error_types()):
+            print(f"cogexplore: error: {one_line(e)}", file=sys.stderr)
+        elif _is_yaml_error(e):
+            print(f"cogexplore: error: {_yaml_error_line(e)}", file=sys.stderr)
+        else:
+            from cogexplore.core.app import _unexpected
+
+            print(f"cogexplore: error: {_unexpected(e)}", file=sys.stderr)
+        return 1
+
+
+
+def _is_yaml_error(error: BaseException) -> bool:
+    try:
+        import yaml
+    except ImportError:  # pragma: no cover - a Hydra dependency
+        return False
+    return isinstance(error, yaml.YAMLError)
+
+
+def _yaml_error_line(error: BaseException) -> str:
+    """A config file that is not valid YAML: name the file (Hydra's loader knows it, the YAML
+    error does not) and the position."""
+    source = None
+    tb = error.__traceback__
+    while tb is not None:
+        local = tb.tb_frame.f_locals
+        for key in ("full_path", "config_path"):
+            if isinstance(local.get(key), str):
+                source = local[key]
+        tb = tb.tb_next
+    mark = getattr(error, "problem_mark", None)
+    where = f", line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    problem = getattr(error, "problem", None) or str(error).splitlines()[0]
+    context = getattr(error, "context", None)
+    what = f"{context}: {problem}" if context else problem
+    return f"config file {source or '(unknown)'}{where}: not valid YAML ({what})"

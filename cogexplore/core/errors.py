@@ -31,7 +31,16 @@ class SceneError(CogExploreError):
 
 
 class LLMError(CogExploreError):
-    """A language-model call failed after its retries."""
+    """A language-model call failed after its retries.
+
+    ``usage`` accounts the time the failed call cost (attempts and backoff waits), so that callers
+    can charge it to the mission clock; ``faults`` lists what went wrong on each attempt.
+    """
+
+    def __init__(self, message: str, *, usage: object = None, faults: list[dict] | None = None) -> None:
+        super().__init__(message)
+        self.usage = usage
+        self.faults = list(faults or [])
 
 
 class MissingExtraError(CogExploreError):

@@ -290,7 +290,8 @@ def generate_labels(
     try:
         response = llm.complete([{"role": "user", "content": rendered.text}], **params)
     except LLMError as e:
-        return LabelResult(fallback, fallback_reason=f"label LLM call failed: {e}", **meta)
+        lost = e.usage if isinstance(e.usage, LLMUsage) else LLMUsage()  # the time the failure cost
+        return LabelResult(fallback, usage=lost, fallback_reason=f"label LLM call failed: {e}", **meta)
     items = parse_list_reply(response.text)
     labels, inserted = _finish_labels(items, task.target, max_labels)
     if not items or (inserted and len(labels) == 1):

@@ -109,6 +109,8 @@ class LLMResponse:
     usage: LLMUsage
     cached: bool
     model: str
+    #: Failed attempts before this reply (retried faults), as journalled by the client.
+    faults: list[dict[str, Any]] = field(default_factory=list)
 
 
 def _import_litellm() -> Any:
@@ -144,6 +146,11 @@ def _is_transient(litellm: Any, error: Exception) -> bool:
     if isinstance(status, int):
         return status == 429 or status >= 500 or status == 408
     return isinstance(error, (TimeoutError, ConnectionError))
+
+
+def _scrub(text: str, api_key: str | None) -> str:
+    """``text`` without the key (before any truncation, which could leave a prefix of it)."""
+    return text.replace(api_key, "***") if api_key and len(api_key) >= 4 else text
 
 
 def _first_line(text: str, limit: int = 300) -> str:
@@ -195,6 +202,9 @@ class LLMClient:
         self._lock = threading.Lock()
         self.total_usage = LLMUsage()
         self._closers: list[Any] = []
+        self._faults: list[dict[str, Any]] = []
+        #: Failed attempts over the client's life (each also journalled for :meth:`drain_faults`).
+        self.fault_count = 0
 
     # -- properties ------------------------------------------------------------------------------
     @property
@@ -238,11 +248,57 @@ class LLMClient:
                 f"LLM {self.where()}: no cached reply for this request in {self.config.cache_dir} (replay mode)"
             )
 
-        response, latency = self._call_with_retries(messages, request)
-        text, usage = self._read_response(response, latency)
+        started = time.perf_counter()
+        faults: list[dict[str, Any]] = []
+        try:
+            response = self._call_with_retries(messages, request, faults, started)
+            text, usage = self._read_response(response, time.perf_counter() - started)
+        except LLMError as e:
+            # The time lost is real mission time: account it (calls=0, no completion was obtained).
+            lost = LLMUsage(latency_s=time.perf_counter() - started)
+            if not faults:
+                faults.append(self._fault(len(faults) + 1, e, started, retried=False))
+            self._account(lost)
+            self._journal(faults, gave_up=str(e))
+            e.usage, e.faults = lost, list(faults)
+            raise
         self._account(usage)
+        self._journal(faults)
         self._cache_write(key, messages, request, text, usage)
-        return LLMResponse(text=text, usage=usage, cached=False, model=self.model)
+        return LLMResponse(text=text, usage=usage, cached=False, model=self.model, faults=faults)
+
+    # -- fault journal ---------------------------------------------------------------------------
+    def _fault(self, attempt: int, error: Exception, started: float, retried: bool,
+               backoff_s: float = 0.0, api_key: str | None = None) -> dict[str, Any]:
+        detail = _first_line(_scrub(str(error), api_key), 200)
+        return {
+            "event": "fault",
+            "attempt": attempt,
+            "error": type(error).__name__,
+            "detail": detail,
+            "elapsed_s": round(time.perf_counter() - started, 3),
+            "retried": retried,
+            "backoff_s": round(backoff_s, 3),
+        }
+
+    def _journal(self, faults: list[dict[str, Any]], gave_up: str | None = None) -> None:
+        events = list(faults)
+        if gave_up is not None:
+            events.append({"event": "gave_up", "attempts": len(faults), "error": _first_line(gave_up, 300)})
+        if events:
+            with self._lock:
+                self._faults.extend(events)
+                self.fault_count += len(faults)
+
+    def drain_faults(self) -> list[dict[str, Any]]:
+        """Fault events (failed attempts, and "gave_up" when a call raised) since the last drain.
+
+        Callers that write decision records drain this so that every fault of every LLM call of
+        the run (questions, labels, selection, memory) ends up in the decision log.
+        """
+        with self._lock:
+            events, self._faults = self._faults, []
+        return events
 
     def _request_params(self, grammar: str | None, params: dict[str, Any]) -> dict[str, Any]:
         cfg = self.config
@@ -272,8 +328,12 @@ class LLMClient:
         return None
 
     def _call_with_retries(
-        self, messages: list[dict[str, Any]], request: dict[str, Any]
-    ) -> tuple[Any, float]:
+        self,
+        messages: list[dict[str, Any]],
+        request: dict[str, Any],
+        faults: list[dict[str, Any]],
+        started: float,
+    ) -> Any:
         litellm = _import_litellm()
         api_key = self._api_key()
         kwargs: dict[str, Any] = {
@@ -293,20 +353,23 @@ class LLMClient:
         made = 0
         for attempt in range(attempts):
             made += 1
-            start = time.perf_counter()
             try:
                 with self._semaphore:
                     response = litellm.completion(**kwargs)
-                return response, time.perf_counter() - start
+                choices = getattr(response, "choices", None)
+                if not choices:  # e.g. a truncated or foreign body the client parsed into nothing
+                    raise LLMError(f"LLM {self.where()}: the response has no choices")
+                return response
             except Exception as e:  # litellm maps provider errors onto its own exception classes
                 last = e
-                if not _is_transient(litellm, e) or attempt == attempts - 1:
+                retry = (_is_transient(litellm, e) or isinstance(e, LLMError)) and attempt < attempts - 1
+                delay = self.config.backoff_s * (2**attempt) if retry else 0.0
+                faults.append(self._fault(made, e, started, retried=retry, backoff_s=delay, api_key=api_key))
+                if not retry:
                     break
-                self._sleep(self.config.backoff_s * (2**attempt))
+                self._sleep(delay)
         assert last is not None
-        detail = _first_line(str(last))
-        if api_key and api_key in detail:
-            detail = detail.replace(api_key, "***")
+        detail = _first_line(_scrub(str(last), api_key))
         tries = "attempt" if made == 1 else "attempts"
         raise LLMError(
             f"LLM {self.where()} failed after {made} {tries}: {type(last).__name__}: {detail}"

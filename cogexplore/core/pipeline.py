@@ -116,7 +116,53 @@ def task_from_config(cfg: Mapping[str, Any]) -> Task:
 
 
 def loop_config(cfg: Mapping[str, Any] | None) -> LoopConfig:
-    return merge_config(LoopConfig, _plain(cfg) or {}, where="loop")
+    lc: LoopConfig = merge_config(LoopConfig, _plain(cfg) or {}, where="loop")
+    checks = [
+        ("max_decisions", lc.max_decisions >= 1, "must be at least 1"),
+        ("sense_every_m", lc.sense_every_m > 0, "must be > 0 (the robot would never sense)"),
+        ("interrupt_confidence", 0.0 <= lc.interrupt_confidence <= 1.0, "must be in [0, 1]"),
+        ("max_leg_m", lc.max_leg_m >= 0, "must be >= 0 (0 = drive to the waypoint)"),
+        ("describe_every", lc.describe_every >= 1, "must be at least 1"),
+        ("decision_overhead_s", lc.decision_overhead_s >= 0, "must be >= 0"),
+    ]
+    for key, ok, why in checks:
+        if not ok:
+            raise ConfigError(f"loop.{key}: {why}, got {getattr(lc, key)!r}")
+    return lc
+
+
+def _number(cfg: Mapping[str, Any], key: str, kind: type, default: Any) -> Any:
+    value = cfg.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise ConfigError(f"{key}: expected {'an integer' if kind is int else 'a number'}, got {value!r}")
+    try:
+        number = kind(value)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{key}: expected {'an integer' if kind is int else 'a number'}, got {value!r}") from None
+    if kind is int and isinstance(value, float) and value != number:
+        raise ConfigError(f"{key}: expected an integer, got {value!r}")
+    return number
+
+
+@dataclass(frozen=True)
+class EpisodeSettings:
+    """The validated top-level settings of an episode."""
+
+    seed: int
+    time_limit_s: float
+    charge_llm_latency: bool
+
+
+def episode_settings(cfg: Mapping[str, Any]) -> EpisodeSettings:
+    """``seed``, ``time_limit_s`` and ``charge_llm_latency``, checked: a bad one names itself."""
+    seed = _number(cfg, "seed", int, 0)
+    limit = _number(cfg, "time_limit_s", float, 2700.0)
+    if not (limit > 0 and limit != float("inf")):
+        raise ConfigError(f"time_limit_s: must be a positive number of seconds, got {cfg.get('time_limit_s')!r}")
+    charge = cfg.get("charge_llm_latency", False)
+    if not isinstance(charge, bool):
+        raise ConfigError(f"charge_llm_latency: expected true or false, got {charge!r}")
+    return EpisodeSettings(seed=seed, time_limit_s=limit, charge_llm_latency=charge)
 
 
 def make_context(cfg: Mapping[str, Any], seed: int, run_dir: Path | None) -> PluginContext:
@@ -129,6 +175,7 @@ def make_context(cfg: Mapping[str, Any], seed: int, run_dir: Path | None) -> Plu
 
         llm = make_llm(llm_cfg)
         family = getattr(llm, "family", "default") or "default"
+        _check_api_key(llm)
     from cogexplore.core.prompts import PromptLibrary
 
     prompt_cfg = _plain(cfg.get("prompts")) or {}
@@ -136,12 +183,29 @@ def make_context(cfg: Mapping[str, Any], seed: int, run_dir: Path | None) -> Plu
     return PluginContext(seed=seed, llm=llm, prompts=prompts, run_dir=run_dir)
 
 
+def _check_api_key(llm: Any) -> None:
+    """Fail before the episode, not with a fallback at every decision, when the key is missing.
+
+    A replay-only run reads the cache and needs no key.
+    """
+    import os
+
+    config = getattr(llm, "config", None)
+    name = getattr(config, "api_key_env", None)
+    if name and getattr(config, "cache_mode", "") != "replay" and not os.environ.get(name):
+        llm.close()
+        raise ConfigError(
+            f"llm.api_key_env: the environment variable {name} is not set (export it, or use "
+            f"llm.cache_mode=replay with a recorded llm.cache_dir)"
+        )
+
+
 def build_pipeline(
     cfg: Mapping[str, Any], run_dir: Path | None = None, registry: Registry | None = None
 ) -> Pipeline:
     """Instantiate every slot's plugin from ``cfg[<slot>]`` (each names its plugin in ``name``)."""
     reg = registry or default_registry
-    seed = int(cfg.get("seed", 0))
+    seed = episode_settings(cfg).seed
     context = make_context(cfg, seed, run_dir)
     built: dict[str, Any] = {}
     names: dict[str, str] = {}

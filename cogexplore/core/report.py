@@ -4,8 +4,9 @@ Writes into ``DIR/report/`` (or ``--out``): ``table.md`` and ``table.csv`` in th
 paper's Table 1 (per task and method: direct path, success, timeouts, path length median with a
 bootstrap 95% CI and mean, SPL, time, LLM calls, tokens, cost), ``significance.md`` (Mann-Whitney U
 on path length between methods per task), ``failures.md`` (failure causes), ``boxplots_<scene>.png``
-(the paper's path-length box plots) and, per episode with a decision log, a self-contained HTML
-decision replay under ``replays/``.
+(the paper's path-length box plots), ``trajectories_<task>.png`` (bird's-eye overlays of each
+method's path) and, per episode with a decision log, a self-contained HTML decision replay under
+``replays/``.
 """
 
 from __future__ import annotations
@@ -206,11 +207,41 @@ def boxplots(records: list[dict[str, Any]], out_dir: Path) -> list[Path]:
     return written
 
 
+def trajectory_figures(records: list[dict[str, Any]], out_dir: Path) -> list[Path]:
+    """Bird's-eye overlays per task: one trajectory per method (its lowest seed), drawn by the
+    episode's own environment plugin rebuilt from the stored config (the paper's appendix views)."""
+    from cogexplore.core.pipeline import task_from_config
+    from cogexplore.core.registry import registry
+
+    written = []
+    by_task: dict[str, list[dict[str, Any]]] = defaultdict(list)
+    for r in records:
+        if r.get("config") and r.get("trajectory"):
+            by_task[r["task"]].append(r)
+    for task_name, recs in sorted(by_task.items()):
+        first: dict[str, dict[str, Any]] = {}
+        for r in sorted(recs, key=lambda r: r.get("seed", 0)):
+            first.setdefault(method_of(r), r)
+        config = recs[0]["config"]
+        try:
+            env = registry.build("env", config["env"])
+            env.reset(task_from_config(config["task"]))
+        except CogExploreError:
+            continue  # the environment plugin is not installed here: skip the figure, keep the report
+        path = out_dir / f"trajectories_{_safe(task_name)}.png"
+        overlay = {m: np.asarray(r["trajectory"])[:, :2] for m, r in sorted(first.items())}
+        if env.render_topdown(path, overlay) is not None:
+            written.append(path)
+        env.close()
+    return written
+
+
 def _safe(name: str) -> str:
     return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
 
 
-def write_report(directory: Path, out: Path | None = None, replays: bool = True) -> Path:
+def write_report(directory: Path, out: Path | None = None, replays: bool = True,
+                 max_replays: int | None = None) -> Path:
     """Write the whole report for the sweep under ``directory``; returns the report directory."""
     records = load_records(directory)
     out_dir = Path(out) if out else Path(directory) / "report"
@@ -221,20 +252,25 @@ def write_report(directory: Path, out: Path | None = None, replays: bool = True)
     (out_dir / "significance.md").write_text(significance_markdown(records))
     (out_dir / "failures.md").write_text(failures_markdown(records))
     boxplots(records, out_dir)
+    trajectory_figures(records, out_dir)
     if replays:
         from cogexplore.core.replay import write_replays
 
-        write_replays(records, out_dir / "replays")
+        chosen = sorted(records, key=lambda r: (r["task"], method_of(r), r.get("seed", 0)))
+        write_replays(chosen[:max_replays] if max_replays is not None else chosen, out_dir / "replays")
     return out_dir
 
 
 def report_command(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(prog="cogexplore report", description="Tables and figures over a sweep directory.")
+    from cogexplore.core.cli import OneLineParser
+
+    parser = OneLineParser(prog="cogexplore report", description="Tables and figures over a sweep directory.")
     parser.add_argument("directory", type=Path, help="a sweep (or run) directory holding episode records")
     parser.add_argument("--out", type=Path, default=None, help="where to write (default: DIRECTORY/report)")
     parser.add_argument("--no-replays", action="store_true", help="skip the per-episode HTML replays")
+    parser.add_argument("--max-replays", type=int, default=None, help="write at most this many replays")
     args = parser.parse_args(argv)
-    out_dir = write_report(args.directory, args.out, replays=not args.no_replays)
+    out_dir = write_report(args.directory, args.out, replays=not args.no_replays, max_replays=args.max_replays)
     print((out_dir / "table.md").read_text())
     print(f"report written to {out_dir}")
     return 0

@@ -18,6 +18,7 @@ timeouts and malformed JSON.
 from __future__ import annotations
 
 import json
+import socket
 import threading
 import time
 import uuid
@@ -34,7 +35,8 @@ class ScriptedReply:
     ``text`` is the assistant message; ``status`` an HTTP status (non-200 sends an OpenAI-style
     error body unless ``body`` is given); ``delay_s`` sleeps before answering (to provoke client
     timeouts); ``body`` sends these exact bytes/str instead of a JSON completion (malformed
-    responses); ``usage`` overrides the token counts; ``headers`` adds response headers.
+    responses); ``usage`` overrides the token counts; ``headers`` adds response headers; ``drop``
+    closes the connection without any answer.
     """
 
     text: str | None = ""
@@ -44,6 +46,8 @@ class ScriptedReply:
     usage: dict[str, int] | None = None
     headers: dict[str, str] = field(default_factory=dict)
     finish_reason: str = "stop"
+    #: Close the connection without answering (after ``delay_s``): a dropped connection.
+    drop: bool = False
 
 
 @dataclass
@@ -231,6 +235,9 @@ class ScriptedLLMServer:
 def _make_handler(server: ScriptedLLMServer) -> type[BaseHTTPRequestHandler]:
     class Handler(BaseHTTPRequestHandler):
         protocol_version = "HTTP/1.1"
+        # Headers and body go out in two writes: with Nagle's algorithm on, the client's delayed
+        # ACK holds the body back ~40 ms per request.
+        disable_nagle_algorithm = True
 
         def log_message(self, format: str, *args: Any) -> None:  # keep test output quiet
             pass
@@ -297,6 +304,13 @@ def _make_handler(server: ScriptedLLMServer) -> type[BaseHTTPRequestHandler]:
                 return
             if reply.delay_s > 0:
                 time.sleep(reply.delay_s)
+            if reply.drop:
+                self.close_connection = True
+                try:
+                    self.connection.shutdown(socket.SHUT_RDWR)
+                except OSError:
+                    pass
+                return
             if reply.body is not None:
                 self._send(reply.status, reply.body, reply.headers)
             elif reply.status != 200:

@@ -103,7 +103,10 @@ def generate_questions(settings: QuestionSettings, task: Task, llm: Any, prompts
         )
     except LLMError as e:
         return QuestionSet(
-            starters + fixed, fallback_reason=f"question LLM call failed: {e}", prompt_hash=rendered.sha256
+            starters + fixed,
+            usage=e.usage if isinstance(e.usage, LLMUsage) else LLMUsage(),  # the time the failure cost
+            fallback_reason=f"question LLM call failed: {e}",
+            prompt_hash=rendered.sha256,
         )
     seen = {_key(q) for q in starters}
     generated: list[str] = []

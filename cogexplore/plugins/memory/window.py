@@ -116,6 +116,11 @@ class _CompressingMemory(Memory):
         )
         self._entries.append(entry)
         decision.extras["memory_entry"] = entry.to_dict()
+        llm = self.context.llm
+        if llm is not None and hasattr(llm, "drain_faults"):
+            faults = llm.drain_faults()
+            if faults:  # the compression call's failed attempts, for the decision log
+                decision.extras["memory_llm_faults"] = faults
         return entry
 
     def _compress(self, decision: Decision, context: SelectionContext) -> str:

@@ -49,6 +49,16 @@ class LLMSelectorConfig:
     grammar_field_chars: int = 240
 
 
+#: Replies are kept in the decision log up to this many characters (a runaway model can send megabytes).
+MAX_STORED_REPLY_CHARS = 20_000
+
+
+def _stored(reply: str) -> str:
+    if len(reply) <= MAX_STORED_REPLY_CHARS:
+        return reply
+    return reply[:MAX_STORED_REPLY_CHARS] + f" ... [reply truncated: {len(reply)} characters]"
+
+
 def _distance(a: Any, b: Any) -> float:
     return float(np.linalg.norm(np.asarray(a, dtype=float)[:3] - np.asarray(b, dtype=float)[:3]))
 
@@ -131,6 +141,8 @@ class LLMSelector(Selector):
                     response = llm.complete(messages, grammar=grammar)
                 except LLMError as e:
                     problems.append(f"llm_error: {e}")
+                    if isinstance(e.usage, LLMUsage):
+                        usage.add(e.usage)  # the time lost to the failed call is mission time too
                     break
                 usage.add(response.usage)
                 replies.append(response.text)
@@ -152,11 +164,15 @@ class LLMSelector(Selector):
                         {"role": "user", "content": reask.text},
                     ]
 
-        extras["replies"] = replies
+        extras["replies"] = [_stored(r) for r in replies]
         extras["attempts"] = len(replies)
         extras["problems"] = problems
         if parsed is not None:
             extras["parsed_number"] = parsed.mentioned
+        if llm is not None and hasattr(llm, "drain_faults"):
+            # Every LLM fault since the previous decision (question and label calls included), so
+            # that the decision log shows each failed attempt, not just the final fallback.
+            extras["llm_faults"] = llm.drain_faults()
         environment = parsed.environment if parsed is not None else ""
 
         if parsed is not None and parsed.ok and parsed.number is not None:
@@ -179,7 +195,7 @@ class LLMSelector(Selector):
             candidate=chosen,
             justification=justification,
             environment=environment,
-            raw_reply=replies[-1] if replies else None,
+            raw_reply=_stored(replies[-1]) if replies else None,
             prompt=prompt.text,
             template=prompt.template,
             prompt_hash=prompt.sha256,
