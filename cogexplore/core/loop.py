@@ -299,6 +299,8 @@ class _Run:
             "pose": [round(v, 3) for v in (context.pose.x, context.pose.y, context.pose.z, context.pose.yaw)],
             "labels": context.labels,
             "description": context.description.text if context.description else None,
+            "description_fallback": context.description.fallback_reason if context.description else None,
+            "labels_fallback": self.label_fallback if step == 0 else None,
             "questions": context.description.questions if context.description else [],
             "objects": [o.to_dict() for o in context.objects],
             "candidates": [c.to_dict() for c in context.candidates],
