@@ -481,7 +481,7 @@ def make_llm(config: Any) -> LLMClient | None:
     """The client for ``config`` (an LLMConfig, dict or ``cfg.llm``), or None when model is null.
 
     ``server: llama_cpp`` starts a local llama.cpp server first (see
-    :mod:`cogexplore.testing.local_llm`); closing the client stops it.
+    :mod:`cogexplore.core.local_llm`); closing the client stops it.
     """
     if config is None:
         return None
@@ -492,7 +492,7 @@ def make_llm(config: Any) -> LLMClient | None:
         return LLMClient(cfg)
     if cfg.server != "llama_cpp":
         raise ConfigError(f"llm.server: unknown local server '{cfg.server}' (expected null or 'llama_cpp')")
-    from cogexplore.testing.local_llm import LocalLLMServer
+    from cogexplore.core.local_llm import LocalLLMServer
 
     server = LocalLLMServer(
         model_path=cfg.model_path,

@@ -18,7 +18,7 @@ from cogexplore.core.llm import make_llm
 from cogexplore.core.prompts import PromptLibrary
 from cogexplore.core.registry import registry
 from cogexplore.testing.contracts import sample_selection_context
-from cogexplore.testing.local_llm import (
+from cogexplore.core.local_llm import (
     LocalLLMServer,
     find_llama_server,
     find_smollm2_gguf,
