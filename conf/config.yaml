@@ -7,7 +7,7 @@ defaults:
   - candidates: gbplanner
   - detector: sim
   - describer: sim_vqa
-  - selector: nearest_frontier
+  - selector: semantic
   - memory: window
   - llm: none
   - _self_

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-EPISODE = ["task=fe3", "time_limit_s=90", "output.topdown_png=false"]
+EPISODE = ["task=fe3", "selector=frontier_utility", "time_limit_s=90", "output.topdown_png=false"]
 
 
 def sweep(directory: Path, *overrides: str, **kw) -> subprocess.Popen:
