@@ -1,7 +1,8 @@
 # @package _global_
-# The paper's protocol at a few seeds: a quick look at every task and method (the sample report
-# under examples/sample_report is made from it).
-#   cogexplore -m +experiment=paper_small && cogexplore report sweeps/paper_small
+# The paper's protocol at one seed and three methods: a quick look at every task (the sample
+# report under examples/sample_report is made from it):
+#   cogexplore -m +experiment=paper_small hydra/launcher=local_parallel
+#   cogexplore report sweeps/paper_small --out examples/sample_report --max-replays 3
 defaults:
   - paper
 hydra:
@@ -9,4 +10,5 @@ hydra:
     dir: sweeps/paper_small
   sweeper:
     params:
-      seed: range(2)
+      selector: vefep,frontier_utility,oracle
+      seed: range(1)
