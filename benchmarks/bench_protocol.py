@@ -28,6 +28,9 @@ def _init_worker(threads: int) -> None:
     core, which would oversubscribe the machine."""
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ[var] = str(threads)
+    from cogexplore.plugins.env.sim import world
+
+    world.RAYCAST_THREADS = threads
 
 
 def run_one(args: tuple[str, str, int, str]) -> dict:

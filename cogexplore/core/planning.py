@@ -15,7 +15,7 @@ into a pocket of a few cells (cut off by inflation) moves to a larger piece of f
 from __future__ import annotations
 
 import math
-import weakref
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -398,7 +398,24 @@ def _coarse_tree(grid: Grid2D, mask: np.ndarray, start: tuple[int, int]) -> Shor
     )
 
 
-_cache: "weakref.WeakKeyDictionary[Grid2D, dict]" = weakref.WeakKeyDictionary()
+#: Trees of the most recent grids, by grid identity. Not a WeakKeyDictionary: every tree refers
+#: to its grid, so a weak key would never die and an episode's grids would all stay in memory.
+_cache: "OrderedDict[int, tuple[Grid2D, dict]]" = OrderedDict()
+#: Grids whose trees are kept (a decision plans on one grid; the mapper makes a new one per scan).
+CACHED_GRIDS = 4
+
+
+def _trees_of(grid: Grid2D) -> dict:
+    key = id(grid)
+    entry = _cache.get(key)
+    if entry is not None and entry[0] is grid:
+        _cache.move_to_end(key)
+        return entry[1]
+    trees: dict = {}
+    _cache[key] = (grid, trees)
+    while len(_cache) > CACHED_GRIDS:
+        _cache.popitem(last=False)
+    return trees
 
 
 def shortest_path_tree(
@@ -409,7 +426,7 @@ def shortest_path_tree(
     iy, ix = grid.world_to_index(np.asarray(start_xy, dtype=float)[:2])
     start = nearest_cell(mask, int(iy), int(ix), int(math.ceil(snap_radius_m / grid.resolution)))
     key = (start, allow_unknown)
-    per_grid = _cache.setdefault(grid, {})
+    per_grid = _trees_of(grid)
     if key in per_grid:
         return per_grid[key]
     large = np.count_nonzero(mask) > COARSE_MIN_CELLS

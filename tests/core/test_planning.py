@@ -61,6 +61,25 @@ def test_tree_is_cached_per_grid_object():
     assert shortest_path_tree(g, [1.0, 0.5]) is shortest_path_tree(g, [1.0, 0.5])
 
 
+def test_old_grids_and_their_trees_are_released():
+    """A mapper makes a new grid per scan: the cache must not keep an episode's grids alive."""
+    import gc
+    import weakref
+
+    from cogexplore.core import planning
+
+    first = wall_grid()
+    tree = weakref.ref(shortest_path_tree(first, [1.0, 0.5]))
+    grid = weakref.ref(first)
+    del first
+    for _ in range(planning.CACHED_GRIDS + 1):
+        g = wall_grid()
+        assert shortest_path_tree(g, [1.0, 0.5]).distance[5, 10] == 0.0
+    gc.collect()
+    assert grid() is None and tree() is None
+    assert len(planning._cache) <= planning.CACHED_GRIDS
+
+
 def test_line_of_sight_sees_walls():
     g = wall_grid()
     mask = g.cells == FREE

@@ -10,11 +10,15 @@ confidence over all its observations.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
 from cogexplore.core.labels import canonical_label
 from cogexplore.core.types import ObjectPoint
+
+#: Canonical label of a detection label, memoised: fusion compares keys for every track on every update.
+_label_key = lru_cache(maxsize=4096)(canonical_label)
 
 
 @dataclass
@@ -66,7 +70,7 @@ class Track:
 
     @property
     def key(self) -> str:
-        return canonical_label(self.label)
+        return _label_key(self.label)
 
     @property
     def confidence(self) -> float:
@@ -114,7 +118,7 @@ class TrackFuser:
     def update(self, label: str, xyz: np.ndarray, confidence: float) -> Track:
         """Fuse one projection; returns the track it now belongs to."""
         xyz = np.asarray(xyz, dtype=float)
-        key = canonical_label(label)
+        key = _label_key(label)
         best, best_d = None, float(self.config.gate_m)
         for track in self.tracks:
             if track.key != key:

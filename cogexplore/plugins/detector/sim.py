@@ -218,7 +218,10 @@ class SimDetector(Detector):
         out: list[Detection] = []
         ids = frame.instance_ids
         if ids is not None and frame.instance_labels:
-            uniq, counts = np.unique(ids[ids >= 0], return_counts=True)
+            # Instance ids are small non-negative integers (negative = none): count them in one pass.
+            per_id = np.bincount(np.maximum(ids.reshape(-1), -1) + 1)[1:]
+            uniq = np.flatnonzero(per_id)
+            counts = per_id[uniq]
             for iid, count in zip(uniq.tolist(), counts.tolist()):
                 if count < c.min_pixels or iid not in frame.instance_labels:
                     continue

@@ -71,7 +71,8 @@ def traversed_keys(
             t -= np.float32(o[a])
             t *= np.repeat(np.float32(1.0) / ds[:, a], n)
             # Clamp guards against rounding on nearly axis-parallel rays.
-            np.clip(t, 0.0, np.repeat(len32[sel], n), out=t)
+            np.maximum(t, 0.0, out=t)
+            np.minimum(t, np.repeat(len32[sel], n), out=t)
             cb = np.repeat(ds[:, b], n)
             cb *= t
             cb += np.float32(o[b])

@@ -208,8 +208,8 @@ class VoxelMapper(Mapper):
         hit = hit[valid]
         if lengths.size == 0:
             return
-        ends = o[None, :] + d * lengths[:, None]
-        self._ensure_extent(np.vstack([ends[:, :2], o[None, :2]]))
+        ends = o[None, :2] + d[:, :2] * lengths[:, None]
+        self._ensure_extent(np.array([np.minimum(ends.min(axis=0), o[:2]), np.maximum(ends.max(axis=0), o[:2])]))
         inv = 1.0 / self._res
         start = o * inv - np.array([self._ix0, self._iy0, self._iz0], dtype=np.float64)
         shape = (self._nx, self._ny, self._nz)
@@ -220,7 +220,8 @@ class VoxelMapper(Mapper):
             return
         lv = lengths * inv
         lc = clip_lengths(start, d, lv, shape)
-        keys = traversed_keys(start, d, lc, self._strides)
+        # Platform-width keys: numpy gathers and scatters with them faster than with int32.
+        keys = traversed_keys(start, d, lc, self._strides).astype(np.intp)
         sx, sy, sz = self._strides
         start_key = int(start[0]) * sx + int(start[1]) * sy + int(start[2]) * sz
 
@@ -229,8 +230,8 @@ class VoxelMapper(Mapper):
         occ_keys = end_vox[:, 0] * sx + end_vox[:, 1] * sy + end_vox[:, 2] * sz
 
         flat = self._flat
-        old_occ = flat[occ_keys]
-        v = flat[keys]
+        old_occ = flat.take(occ_keys)
+        v = flat.take(keys)
         v += self._miss
         np.maximum(v, self._lmin, out=v)
         flat[keys] = v

@@ -17,7 +17,7 @@ from cogexplore.plugins.env.sim.groundtruth import SimGroundTruth
 from cogexplore.plugins.env.sim.objects import canonical_class
 from cogexplore.plugins.env.sim.render import render_world
 from cogexplore.plugins.env.sim.scene import load_scene
-from cogexplore.plugins.env.sim.sensors import CameraModel, LidarModel, render_camera, scan_lidar
+from cogexplore.plugins.env.sim.sensors import CameraModel, LidarModel, render_cameras, scan_lidar
 from cogexplore.plugins.env.sim.tasks import choose_start
 from cogexplore.plugins.env.sim.world import BodyParams, World, build_world
 
@@ -167,8 +167,9 @@ class SimEnvironment(EnvironmentBackend):
         lidar = scan_lidar(self.world, self.pose, self.lidar_model, self._noise_rng)
         cams = {}
         if self.config.cameras_enabled:
-            for m in self.camera_models:
-                cams[m.name] = render_camera(self.world, self.pose, m, self._noise_rng, self.config.noise.depth_std_m)
+            frames = render_cameras(self.world, self.pose, self.camera_models, self._noise_rng,
+                                    self.config.noise.depth_std_m)
+            cams = {f.name: f for f in frames}
         return Observation(time_s=self.time_s, pose=self.pose, lidar=lidar, cameras=cams)
 
     def move_along(self, path: np.ndarray, max_distance_m: float) -> MoveResult:

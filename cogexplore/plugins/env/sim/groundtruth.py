@@ -56,15 +56,24 @@ class SimGroundTruth(GroundTruth):
         self.targets = [o for o in world.objects if o.cls == target_class]
         if not self.targets:
             raise world.scene.fail(where or "objects", f"no object of target class '{target_class}' in the scene")
-        self.region = self._success_region()
-        if not self.region.any():
+        # The success region and the tree towards it depend only on the world and these settings:
+        # they are kept on the (cached) world, so a sweep's later episodes in the process reuse them.
+        key = ("success", target_class, float(success_radius_m), float(eye_height_m))
+        if key not in world.derived:
+            region = self._success_region()
+            region.flags.writeable = False
+            tree = planning.multi_source_tree(self.grid, region) if region.any() else None
+            world.derived[key] = (region, tree)
+        self.region, tree = world.derived[key]
+        if tree is None:
             t = self.targets[0]
             raise world.scene.fail(
                 next(o.where for o in world.scene.objects if o.id == t.id),
                 f"target '{t.id}' ({t.cls}) is unreachable: no free cell within {self.radius} m of it "
                 f"with line of sight")
-        self._tree = planning.multi_source_tree(self.grid, self.region)
+        self._tree = tree
         self._field = self._tree.distance
+        self._reachable = np.isfinite(self._field)
         self.start = start
         self._target = self._nearest_target(start.xy)
         d = self.geodesic_distance(start.xyz)
@@ -104,7 +113,7 @@ class SimGroundTruth(GroundTruth):
 
     def _snap(self, xy: np.ndarray, radius_m: float = 1.0) -> tuple[int, int] | None:
         iy, ix = self.grid.world_to_index(np.asarray(xy, dtype=float)[:2])
-        return planning.nearest_cell(np.isfinite(self._field), int(iy), int(ix),
+        return planning.nearest_cell(self._reachable, int(iy), int(ix),
                                      int(math.ceil(radius_m / self.grid.resolution)))
 
     # -- GroundTruth -----------------------------------------------------------------------------

@@ -9,17 +9,16 @@ import numpy as np
 
 from cogexplore.core.types import CameraFrame, LidarScan, Pose
 from cogexplore.plugins.env.sim.world import (
-    KIND_CEILING,
-    KIND_FLOOR,
+    CEILING_RGB,
     KIND_GLASS,
     KIND_NONE,
     KIND_OBJECT,
-    KIND_WALL,
+    SKY_RGB,
     World,
 )
 
-SKY = np.array([165.0, 200.0, 235.0])
-CEILING = np.array([238.0, 238.0, 235.0])
+SKY = np.array(SKY_RGB)
+CEILING = np.array(CEILING_RGB)
 GLASS_TINT = np.array([170.0, 205.0, 225.0])
 LIGHT = np.array([0.35, 0.25, 0.9]) / np.linalg.norm([0.35, 0.25, 0.9])
 
@@ -101,65 +100,155 @@ def _pixel_rays(model: CameraModel) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _present(ids: np.ndarray) -> np.ndarray:
-    valid = ids[ids >= 0]
-    return np.flatnonzero(np.bincount(valid)) if valid.size else valid
+    """The distinct non-negative values of an id array (-1 = none), ascending."""
+    return np.flatnonzero(np.bincount(ids.reshape(-1) + 1)[1:])
+
+
+def _dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise dot product of (N, 3) arrays, summed in the same order as ``np.sum(a * b, axis=-1)``."""
+    p = a * b
+    return (p[:, 0] + p[:, 1]) + p[:, 2]
+
+
+class _Shading:
+    """The RGB images of one batch of camera rays, computed on first request.
+
+    Colour and shading need a second cast (through glass) and most of the per-pixel arithmetic, but
+    only image consumers (a VLM describer, YOLO-World) read them; the simulated detector and VQA
+    read ids and depth only. The result is exactly what eager shading would give.
+    """
+
+    def __init__(self, world: World, rays: np.ndarray, kind: np.ndarray, region: np.ndarray, obj: np.ndarray,
+                 normal: np.ndarray, depth: np.ndarray, lit: np.ndarray) -> None:
+        self._args = (world, rays, kind, region, obj, normal, depth, lit)
+        self._rgb: np.ndarray | None = None
+
+    def rgb(self) -> np.ndarray:
+        if self._rgb is None:
+            world, rays, kind, region, obj, normal, depth, lit = self._args
+            colour = world.surface_colours(kind, region, obj)
+            lambert = np.clip(np.abs(_dot3(normal, LIGHT[None, :])), 0.0, 1.0)
+            shade = np.where(lit, (0.45 + 0.55 * lambert) / (1.0 + 0.015 * np.where(lit, depth, 0.0)), 1.0)
+            rgb = colour * shade[:, None]
+            if world.has_glass():
+                g = world.cast_rays("glass", rays)["t"]
+                through = np.isfinite(g) & (g < depth)
+                rgb[through] = 0.8 * rgb[through] + 0.2 * GLASS_TINT
+            np.clip(rgb, 0, 255, out=rgb)
+            self._rgb = rgb.astype(np.uint8)
+            self._args = None
+        return self._rgb
+
+
+class SimCameraFrame(CameraFrame):
+    """A simulated :class:`CameraFrame` whose ``rgb`` is shaded when first read (see :class:`_Shading`).
+
+    Reading, copying, pickling or comparing a frame all see the full image.
+    """
+
+    _shading: tuple[_Shading, slice, tuple[int, int, int]] | None = None
+    _rgb: np.ndarray | None = None
+
+    @property  # type: ignore[override]
+    def rgb(self) -> np.ndarray:
+        if self._rgb is None and self._shading is not None:
+            shading, block, shape = self._shading
+            self._rgb = shading.rgb()[block].reshape(shape)
+            self._shading = None
+        return self._rgb
+
+    @rgb.setter
+    def rgb(self, value: np.ndarray | None) -> None:
+        self._rgb = value
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state["_rgb"] = self.rgb
+        state.pop("_shading", None)
+        return state
 
 
 def render_camera(world: World, pose: Pose, model: CameraModel, rng: np.random.Generator | None = None,
                   depth_noise_m: float = 0.0) -> CameraFrame:
-    fx, fy, cx, cy = model.intrinsics()
-    c2w = model.camera_to_world(pose)
-    d_cam, lengths = _pixel_rays(model)
-    dirs = d_cam @ c2w[:3, :3].T  # unnormalised: the ray parameter t is the optical-axis depth
-    origin = c2w[:3, 3]
-    hit = world.cast("camera", origin, dirs)
+    """One camera frame (see :func:`render_cameras`)."""
+    return render_cameras(world, pose, [model], rng, depth_noise_m)[0]
+
+
+def render_cameras(world: World, pose: Pose, models: list[CameraModel], rng: np.random.Generator | None = None,
+                   depth_noise_m: float = 0.0) -> list[CameraFrame]:
+    """Frames of several cameras at one pose, their rays cast together in one call.
+
+    Each pixel's ray is the camera's cached per-pixel template rotated into the world (unnormalised,
+    so the ray parameter t is the optical-axis depth). Depth noise is drawn camera by camera, in the
+    order of ``models``; RGB is shaded lazily (:class:`SimCameraFrame`).
+    """
+    if not models:
+        return []
+    c2ws = [m.camera_to_world(pose) for m in models]
+    sizes = [m.width * m.height for m in models]
+    n = sum(sizes)
+    blocks = []
+    k = 0
+    for size in sizes:
+        blocks.append(slice(k, k + size))
+        k += size
+    dirs = np.empty((n, 3))
+    unit = np.empty((n, 3))
+    rays = np.empty((n, 6), dtype=np.float32)
+    max_depth = np.empty(n)
+    for m, c2w, block in zip(models, c2ws, blocks):
+        d_cam, lengths = _pixel_rays(m)
+        d = np.matmul(d_cam, c2w[:3, :3].T, out=dirs[block].reshape(d_cam.shape))
+        np.divide(d, lengths, out=unit[block].reshape(d_cam.shape))
+        rays[block, :3] = c2w[:3, 3]
+        max_depth[block] = m.max_depth_m
+    rays[:, 3:] = dirs
+    hit = world.cast_rays("camera", rays)
     depth = hit["t"]
+    far = depth > max_depth
+    depth[far] = np.inf
+    lit = ~far
+    lit &= np.isfinite(depth)
     kind = hit["kind"]
-    far = depth > model.max_depth_m
-    depth = np.where(far, np.inf, depth)
-    kind = np.where(far, KIND_NONE, kind)
-    obj = np.where(kind == KIND_OBJECT, hit["object"], -1).astype(np.int32)
+    kind[far] = KIND_NONE
+    obj = hit["object"]
+    obj[kind != KIND_OBJECT] = -1
 
-    pts = origin + dirs * np.where(np.isfinite(depth), depth, 0.0)[..., None]
-    unit = dirs / lengths
-    normal = hit["normal"].astype(float)
-    flip = np.sum(normal * unit, axis=-1) > 0
-    normal[flip] *= -1
+    depth0 = np.where(lit, depth, 0.0)
+    normal = hit["normal"].astype(np.float64)
+    # Normals facing away from the camera are flipped.
+    normal[_dot3(normal, unit) > 0] *= -1
     # The surface's room: step off the surface along its normal before looking it up.
-    region = world.region_at(pts[..., :2] + normal[..., :2] * 0.06)
-    region = np.where(np.isfinite(depth), region, -1).astype(np.int32)
+    region = np.empty(n, dtype=np.int32)
+    for c2w, block in zip(c2ws, blocks):
+        ox, oy = c2w[0, 3], c2w[1, 3]
+        region[block] = world.region_at_xy((dirs[block, 0] * depth0[block] + ox) + normal[block, 0] * 0.06,
+                                           (dirs[block, 1] * depth0[block] + oy) + normal[block, 1] * 0.06)
+    region[~lit] = -1
+    shading = _Shading(world, rays, kind, region, obj, normal, depth, lit)
 
-    floor_c, wall_c = world.room_colours()
-    colour = np.broadcast_to(SKY, depth.shape + (3,)).copy()
-    colour[kind == KIND_WALL] = wall_c[region[kind == KIND_WALL]]
-    colour[kind == KIND_FLOOR] = floor_c[region[kind == KIND_FLOOR]]
-    colour[kind == KIND_CEILING] = CEILING
-    if world.objects:
-        obj_colours = np.array([o.colour for o in world.objects], dtype=float)
-        colour[obj >= 0] = obj_colours[obj[obj >= 0]]
-    lit = np.isfinite(depth)
-    lambert = np.clip(np.abs(np.sum(normal * LIGHT, axis=-1)), 0.0, 1.0)
-    shade = np.where(lit, (0.45 + 0.55 * lambert) / (1.0 + 0.015 * np.where(lit, depth, 0.0)), 1.0)
-    rgb = colour * shade[..., None]
-    if world.has_glass():
-        g = world.cast("glass", origin, dirs)["t"]
-        through = np.isfinite(g) & (g < np.where(np.isfinite(depth), depth, np.inf))
-        rgb[through] = 0.8 * rgb[through] + 0.2 * GLASS_TINT
-    if rng is not None and depth_noise_m > 0:
-        depth = depth + rng.normal(0.0, depth_noise_m, depth.shape) * np.isfinite(depth)
-    labels = {int(i): world.objects[int(i)].cls for i in _present(obj)}
-    types = {int(i): world.region_types[int(i)] for i in _present(region)}
-    return CameraFrame(
-        name=model.name,
-        rgb=np.clip(rgb, 0, 255).astype(np.uint8),
-        depth=depth.astype(np.float32),
-        intrinsics=(fx, fy, cx, cy),
-        camera_to_world=c2w,
-        instance_ids=obj,
-        instance_labels=labels,
-        region_ids=region,
-        region_types=types,
-    )
+    frames = []
+    for m, c2w, block in zip(models, c2ws, blocks):
+        shape = (m.height, m.width)
+        d = depth[block].reshape(shape)
+        if rng is not None and depth_noise_m > 0:
+            d = d + rng.normal(0.0, depth_noise_m, shape) * np.isfinite(d)
+        ids, reg = obj[block].reshape(shape), region[block].reshape(shape)
+        frame = SimCameraFrame(
+            name=m.name,
+            rgb=None,
+            depth=d.astype(np.float32),
+            intrinsics=m.intrinsics(),
+            camera_to_world=c2w,
+            instance_ids=ids,
+            instance_labels={int(i): world.objects[int(i)].cls for i in _present(ids)},
+            region_ids=reg,
+            region_types={int(i): world.region_types[int(i)] for i in _present(reg)},
+        )
+        frame._shading = (shading, block, shape + (3,))
+        frames.append(frame)
+    return frames
 
 
-__all__ = ["LidarModel", "CameraModel", "scan_lidar", "render_camera", "KIND_GLASS"]
+__all__ = ["LidarModel", "CameraModel", "SimCameraFrame", "scan_lidar", "render_camera", "render_cameras",
+           "KIND_GLASS"]

@@ -41,6 +41,13 @@ GRID_RES = 0.10  # metres per cell of the ground-truth traversability grid
 # Geometry kinds in the ray-casting scenes.
 KIND_NONE, KIND_WALL, KIND_GLASS, KIND_FLOOR, KIND_CEILING, KIND_OBJECT = range(6)
 
+#: Threads Open3D may use per ray-casting call (0 = all cores); a process pool that already keeps
+#: every core busy sets 1.
+RAYCAST_THREADS = 0
+
+SKY_RGB = (165.0, 200.0, 235.0)  # what the cameras see where nothing is hit
+CEILING_RGB = (238.0, 238.0, 235.0)
+
 
 @dataclass(frozen=True)
 class WallPiece:
@@ -132,6 +139,10 @@ class World:
         self._build_obstacles()
         self.disconnected_rooms = self._check_connected(raise_error=validate_connectivity)
         self._rc: dict[str, object] | None = None
+        self._palette: np.ndarray | None = None
+        #: Data derived from this world by its users (e.g. ground-truth success regions), kept
+        #: as long as the world is cached.
+        self.derived: dict[tuple, object] = {}
 
     # -- walls -----------------------------------------------------------------------------------
     def _build_walls(self) -> list[WallPiece]:
@@ -273,13 +284,21 @@ class World:
     def region_at(self, xy: np.ndarray) -> np.ndarray:
         """Room index at world points (..., 2); -1 outside all rooms."""
         xy = np.asarray(xy, dtype=float)
-        j = np.floor((xy[..., 0] - self.fine_origin[0]) / FINE_RES).astype(np.int64)
-        i = np.floor((xy[..., 1] - self.fine_origin[1]) / FINE_RES).astype(np.int64)
+        return self.region_at_xy(xy[..., 0], xy[..., 1])
+
+    def region_at_xy(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """:meth:`region_at` for the x and y coordinates given as separate arrays."""
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        j = np.floor((x.reshape(-1) - self.fine_origin[0]) / FINE_RES).astype(np.int64)
+        i = np.floor((y.reshape(-1) - self.fine_origin[1]) / FINE_RES).astype(np.int64)
         h, w = self.fine_shape
-        ok = (i >= 0) & (i < h) & (j >= 0) & (j < w)
-        out = np.full(i.shape, -1, dtype=np.int32)
-        out[ok] = self.region[i[ok], j[ok]]
-        return out
+        outside = (i < 0) | (i >= h) | (j < 0) | (j >= w)
+        i *= w
+        i += j
+        i[outside] = 0
+        out = self.region.ravel().take(i)
+        out[outside] = -1
+        return out.reshape(x.shape)
 
     # -- objects ---------------------------------------------------------------------------------
     def _nearest_wall(self, p: np.ndarray, zmid: float):
@@ -482,25 +501,52 @@ class World:
 
         Returns t (inf when nothing is hit), kind, object index (-1 when not an object), normals.
         """
+        shape = directions.shape[:-1]
+        rays = np.empty(shape + (6,), dtype=np.float32)
+        rays[..., :3] = origins
+        rays[..., 3:] = directions
+        hit = self.cast_rays(which, rays.reshape(-1, 6))
+        return {"t": hit["t"].reshape(shape), "kind": hit["kind"].reshape(shape),
+                "object": hit["object"].reshape(shape), "normal": hit["normal"].reshape(*shape, 3)}
+
+    def cast_rays(self, which: str, rays: np.ndarray) -> dict[str, np.ndarray]:
+        """:meth:`cast` for prepared (N, 6) float32 rays (origin, direction); flat (N,) results."""
         import open3d as o3d
 
         rc = self._raycasting()[which]
-        shape = directions.shape[:-1]
-        rays = np.concatenate([np.broadcast_to(origins, directions.shape), directions], axis=-1)
-        ans = rc["scene"].cast_rays(o3d.core.Tensor(rays.reshape(-1, 6).astype(np.float32)))
+        ans = rc["scene"].cast_rays(o3d.core.Tensor.from_numpy(np.ascontiguousarray(rays, dtype=np.float32)),
+                                    nthreads=RAYCAST_THREADS)
         t = ans["t_hit"].numpy().astype(np.float64)
         gid = ans["geometry_ids"].numpy().astype(np.int64)
-        hit = np.isfinite(t)
-        gid = np.where(hit, gid, len(rc["kind"]) - 1)
-        gid = np.clip(gid, 0, len(rc["kind"]) - 1)
-        return {"t": t.reshape(shape), "kind": rc["kind"][gid].reshape(shape),
-                "object": rc["object"][gid].reshape(shape),
-                "normal": ans["primitive_normals"].numpy().reshape(*shape, 3)}
+        none = len(rc["kind"]) - 1
+        gid[~np.isfinite(t) | (gid < 0) | (gid > none)] = none
+        return {"t": t, "kind": rc["kind"][gid], "object": rc["object"][gid],
+                "normal": ans["primitive_normals"].numpy()}
 
     def has_glass(self) -> bool:
         return any(p.glass for p in self.wall_pieces)
 
     # -- colours ---------------------------------------------------------------------------------
+    def surface_colours(self, kind: np.ndarray, region: np.ndarray, obj: np.ndarray) -> np.ndarray:
+        """Unshaded RGB (float) per ray from what it hit: sky, ceiling, the room's wall or floor
+        colour (outside every room: the last row of :meth:`room_colours`) or the object's colour."""
+        if self._palette is None:
+            floor_c, wall_c = self.room_colours()
+            obj_c = np.array([o.colour for o in self.objects], dtype=float).reshape(-1, 3)
+            self._palette = np.vstack([SKY_RGB, CEILING_RGB, wall_c, floor_c, obj_c])
+            n_rooms = len(self.rooms) + 1
+            base = np.zeros(6, dtype=np.int64)  # row of region/object 0 per kind; sky for nothing
+            base[KIND_CEILING], base[KIND_WALL], base[KIND_FLOOR] = 1, 2, 2 + n_rooms
+            base[KIND_OBJECT] = 2 + 2 * n_rooms
+            self._palette_base = base
+        n_rooms = len(self.rooms) + 1
+        idx = self._palette_base[kind]
+        surface = (kind == KIND_WALL) | (kind == KIND_FLOOR)
+        idx[surface] += region[surface] % n_rooms  # -1 (outside every room) -> the last row
+        is_obj = kind == KIND_OBJECT
+        idx[is_obj] += obj[is_obj]
+        return self._palette[idx]
+
     def room_colours(self) -> tuple[np.ndarray, np.ndarray]:
         """Floor and wall colours per room index (last row: outside every room)."""
         floor = np.array([ROOM_PRIORS[r.type].floor for r in self.rooms] + [(110, 110, 110)], dtype=float)
