@@ -11,7 +11,6 @@ method's path) and, per episode with a decision log, a self-contained HTML decis
 
 from __future__ import annotations
 
-import argparse
 import csv
 import io
 import json

@@ -14,8 +14,7 @@ REPO = Path(__file__).resolve().parents[2]
 
 def compose(overrides: list[str]):
     """The composed Hydra config of ``cogexplore <overrides>``, as the CLI would build it."""
-    from hydra import compose as hydra_compose
-    from hydra import initialize_config_module
+    from hydra import compose as hydra_compose, initialize_config_module
     from hydra.core.global_hydra import GlobalHydra
 
     GlobalHydra.instance().clear()

@@ -4,9 +4,9 @@ traceback — through the real ``cogexplore`` command (COGEXPLORE_DEBUG=1 shows 
 from __future__ import annotations
 
 import textwrap
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import pytest
 from hardening_helpers import cli

@@ -8,9 +8,9 @@ import dataclasses
 import pytest
 
 from cogexplore.core.errors import LLMError
+from cogexplore.core.interfaces import PluginContext
 from cogexplore.core.llm import LLMClient, LLMConfig, make_llm
 from cogexplore.core.prompts import PromptLibrary
-from cogexplore.core.interfaces import PluginContext
 from cogexplore.core.registry import registry
 from cogexplore.testing.contracts import sample_selection_context
 from cogexplore.testing.fault_server import CONTENT_FAULTS, TRANSPORT_FAULTS, FaultInjectingLLMServer

@@ -15,15 +15,15 @@ import yaml
 from cogexplore.core.errors import LLMError
 from cogexplore.core.interfaces import PluginContext
 from cogexplore.core.llm import make_llm
-from cogexplore.core.prompts import PromptLibrary
-from cogexplore.core.registry import registry
-from cogexplore.testing.contracts import sample_selection_context
 from cogexplore.core.local_llm import (
     LocalLLMServer,
     find_llama_server,
     find_smollm2_gguf,
     unavailable_reason,
 )
+from cogexplore.core.prompts import PromptLibrary
+from cogexplore.core.registry import registry
+from cogexplore.testing.contracts import sample_selection_context
 
 LOCAL_YAML = Path(__file__).resolve().parents[3] / "conf" / "llm" / "local.yaml"
 REASON = unavailable_reason()
