@@ -67,7 +67,7 @@ CASES: dict[str, Case] = {
     "unknown task": Case(["task=fe9"], ["task", "fe9"]),
     "unknown launcher": Case(["-m", "hydra/launcher=warp_drive"], ["launcher", "warp_drive"], episode=False),
     "bad override syntax": Case(["seed=[1"], ["seed=[1"]),
-    "unknown key of a plugin": Case(["+selector.colour=red"], ["selector=nearest_frontier", "colour"]),
+    "unknown key of a plugin": Case(["selector=nearest_frontier", "+selector.colour=red"], ["selector=nearest_frontier", "colour"]),
     "key not in the config": Case(["loop.max_speed=3"], ["max_speed"]),
     "non-numeric seed": Case(["seed=abc"], ["seed", "abc"]),
     "non-numeric time limit": Case(["time_limit_s=soon"], ["time_limit_s", "soon"]),
