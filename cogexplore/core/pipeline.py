@@ -50,6 +50,9 @@ class TaskConfig:
     labels: list[str] = field(default_factory=list)
     #: Success radius around the target (habitat ObjectNav: 1.0 m).
     success_radius_m: float = 1.0
+    #: Seed of a generated scene, for task files that interpolate it into ``scene`` and ``name``
+    #: (``scene: procedural:office:${.scene_seed}``) so a sweep can range over scenes.
+    scene_seed: int | None = None
 
 
 @dataclass

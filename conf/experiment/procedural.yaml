@@ -1,5 +1,6 @@
 # @package _global_
-# Beyond the three hand-built scenes: procedurally generated offices, schools and homes.
+# Beyond the three hand-built scenes: procedurally generated offices, schools and homes, ten scenes
+# of each (task.scene_seed), the start chosen by the simulator with the target out of view.
 #   cogexplore -m +experiment=procedural && cogexplore report sweeps/procedural
 time_limit_s: 2700
 hydra:

@@ -46,7 +46,8 @@ def test_conf_file_composes_and_resolves(group: str, name: str):
         registry.make_config(group, name, {k: v for k, v in node.items() if k != "name"})
     elif group == "task":
         task = task_from_config(node)
-        assert task.name == name
+        seed = node.get("scene_seed")
+        assert task.name == (name if seed is None else f"{name}{seed}")
     elif group == "llm" and node.get("model"):
         from cogexplore.core.llm import LLMConfig
         from cogexplore.core.registry import merge_config
@@ -59,3 +60,27 @@ def test_every_builtin_plugin_ships_a_config_file(slot: str):
     builtins = [s.name for s in registry.specs(slot) if s.distribution == "cogexplore"]
     missing = [n for n in builtins if not (CONF / slot / f"{n}.yaml").is_file()]
     assert not missing, f"built-in {slot} plugins without conf/{slot}/<name>.yaml: {missing}"
+
+
+def sweep_params(experiment: str) -> dict[str, list[str]]:
+    raw = OmegaConf.load(CONF / "experiment" / f"{experiment}.yaml")
+    params = OmegaConf.to_container(raw.hydra.sweeper.params)
+    return {k: [v.strip() for v in str(vals).split(",")] for k, vals in params.items()}
+
+
+@pytest.mark.parametrize("experiment", sorted(f.stem for f in (CONF / "experiment").glob("*.yaml")))
+def test_experiment_sweeps_only_existing_choices(experiment: str):
+    """Every task/plugin an experiment sweeps over has a conf file, and each of its episodes'
+    configs composes (one per swept task; the other keys at their first value)."""
+    params = sweep_params(experiment)
+    for group, values in params.items():
+        if group in (*SLOTS, "task", "llm"):
+            missing = [v for v in values if not (CONF / group / f"{v}.yaml").is_file()]
+            assert not missing, f"experiment={experiment} sweeps {group} over missing {missing}"
+    first = {k: v[0] for k, v in params.items() if not v[0].startswith("range(")}
+    ranges = {k: "0" for k, v in params.items() if v[0].startswith("range(")}
+    for task in params.get("task", ["fe1"]):
+        overrides = {**first, **ranges, "task": task}
+        cfg = composed(f"+experiment={experiment}", *(f"{k}={v}" for k, v in overrides.items()))
+        resolved = task_from_config(OmegaConf.to_container(cfg.task, resolve=True))
+        assert resolved.scene and "${" not in resolved.scene and "${" not in resolved.name
