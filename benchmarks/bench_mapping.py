@@ -6,7 +6,7 @@
 2. One decision's on-board work at Office-2 scale after a long exploration (map mostly known):
    integrate one scan, refresh the traversability view, generate candidates, plan a path to one.
 
-Run: ``python benchmarks/bench_mapping.py [--quick]``.
+Run: ``python benchmarks/bench_mapping.py [--quick] [--numpy]`` (``--numpy``: without the numba kernel).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from cogexplore.core.planning import plan_path, shortest_path_tree
 from cogexplore.core.types import ObjectPoint, Pose
 from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates
 from cogexplore.plugins.mapper import synthetic
-from cogexplore.plugins.mapper.voxel import VoxelMapper
+from cogexplore.plugins.mapper.voxel import VoxelMapper, _scan_kernel
 
 OFFSET = np.array([0.037, 0.021, 0.013] * 2)  # keep surfaces off voxel boundaries
 LIDAR_Z = 0.5
@@ -142,13 +142,17 @@ def decision_timing(world: np.ndarray, scans, probe_scans, quick: bool) -> None:
         f"| candidates {med(t_gen):.1f} | plan {med(t_plan):.1f} | total {med(t_tot):.1f} (target ≤ 20)"
     )
     print(f"           without the scan integration: {med([a - b for a, b in zip(t_tot, t_int)]):.1f}")
+    print(f"scan update: {'compiled (numba)' if mapper.use_kernel and _scan_kernel() else 'numpy'}")
     print("(search = the shortest-path tree from the robot, shared by the candidates and the plan)")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="fewer scans (smoke run)")
+    ap.add_argument("--numpy", action="store_true", help="force the numpy scan update (no numba kernel)")
     args = ap.parse_args()
+    if args.numpy:
+        VoxelMapper.use_kernel = False
     width, depth, room, corridor = 60.0, 34.0, 6.5, 3.0
     world = synthetic.office_world(width, depth, room, corridor) + OFFSET
     poses = exploration_poses(width, depth, room, corridor, step=2.0 if not args.quick else 6.0)

@@ -117,19 +117,28 @@ def _coarse_graph(reach: np.ndarray, f: int) -> tuple[csr_matrix, np.ndarray, tu
         (0, 1, f, eh), (0, -1, f, _shift(eh, 0, 1)), (1, 0, f, ev), (-1, 0, f, _shift(ev, 1, 0)),
         (1, 1, d, sq), (-1, -1, d, _shift(sq, 1, 1)), (1, -1, d, _shift(sq, 0, 1)), (-1, 1, d, _shift(sq, 1, 0)),
     )
-    nbr = np.empty((8, n), dtype=np.int32)
-    ok = np.empty((8, n), dtype=bool)
+    # Node-major edge list (per node, directions in the order above), as CSR needs: one (n, 8)
+    # mask selects the valid entries of the (n, 8) neighbour and cost tables.
+    table = np.empty((hc * wc, 8), dtype=bool)  # edge validity per block and direction
+    nbr = np.empty((n, 8), dtype=np.int32)
     cost = np.empty(8, dtype=np.float64)
     for k, (dy, dx, c, valid) in enumerate(dirs):
-        v = valid.ravel()[cells]
-        ok[k] = v
-        nbr[k] = node_of[np.where(v, cells + (dy * wc + dx), 0)]
+        table[:, k] = valid.ravel()
         cost[k] = c
+        if k == 0:  # the right-hand block, when joined, is the next node in row-major order
+            nbr[:, k] = np.arange(1, n + 1, dtype=np.int32)
+        elif k == 1:
+            nbr[:, k] = np.arange(-1, n - 1, dtype=np.int32)
+        else:  # invalid directions may point outside the raster: clip, they are masked out anyway
+            nbr[:, k] = node_of.take(cells + (dy * wc + dx), mode="clip")
+    ok = table.view(np.uint64).ravel()[cells].view(bool).reshape(n, 8)
+    indices = nbr[ok]
+    # Per node: its valid side moves (cost f) come first, then its diagonal ones (cost f√2).
+    counts = np.bitwise_count(ok.view(np.uint32)).ravel()  # (side, diagonal) per node
+    data = np.repeat(np.tile(cost[[0, 4]], n), counts)
     indptr = np.zeros(n + 1, dtype=np.int32)
-    np.cumsum(ok.sum(axis=0), out=indptr[1:])
-    ok_rows = ok.T  # node-major order, as CSR needs
-    data = np.broadcast_to(cost[:, None], (8, n)).T[ok_rows]
-    g = csr_matrix((data, nbr.T[ok_rows], indptr), shape=(n, n))
+    np.cumsum(counts[0::2] + counts[1::2], out=indptr[1:])
+    g = csr_matrix((data, indices, indptr), shape=(n, n))
     return g, cells, (hc, wc)
 
 
@@ -198,6 +207,10 @@ class ShortestPathTree:
     distance: np.ndarray  # (H, W) metres, inf where unreachable
     _pred: np.ndarray
     _cells: np.ndarray
+
+    def reachable(self) -> np.ndarray:
+        """(H, W) bool: cells with a path from the source (``isfinite(distance)``)."""
+        return np.isfinite(self.distance)
 
     def goal_cell(self, goal_xy: np.ndarray, snap_radius_m: float = 0.0) -> tuple[int, int] | None:
         """The reachable cell nearest to ``goal_xy`` within ``snap_radius_m`` (None if none)."""
@@ -283,6 +296,15 @@ class CoarseShortestPathTree(ShortestPathTree):
     _paths: int = 0
     _exact: ShortestPathTree | None = None
     _reached: int = 0  # number of reachable cells
+    _reach: np.ndarray | None = None  # the reachable cells inside the window at _origin
+
+    def reachable(self) -> np.ndarray:
+        # The start's component, known from the search: cheaper than isfinite over the grid.
+        out = np.zeros(self.grid.shape, dtype=bool)
+        if self._reach is not None:
+            y0, x0 = self._origin
+            out[y0 : y0 + self._reach.shape[0], x0 : x0 + self._reach.shape[1]] = self._reach
+        return out
 
     def _exact_tree(self) -> ShortestPathTree:
         if self._exact is None:
@@ -383,18 +405,17 @@ def _coarse_tree(grid: Grid2D, mask: np.ndarray, start: tuple[int, int]) -> Shor
     coarse = np.full(hc * wc, np.inf)
     coarse[blocks] = dist * grid.resolution
     c2 = coarse.reshape(hc, wc)
-    up = np.empty((hc * f, wc * f))
+    distance = np.full(grid.shape, np.inf)
+    sub_d = distance[y0:y1, x0:x1]
     for i in range(f):  # strided writes: much faster than repeat or broadcast-and-copy
         for j in range(f):
-            up[i::f, j::f] = c2
-    up = up[: y1 - y0, : x1 - x0]
-    up[~reach] = np.inf
-    distance = np.full(grid.shape, np.inf)
-    distance[y0:y1, x0:x1] = up
+            view = sub_d[i::f, j::f]
+            view[...] = c2[: view.shape[0], : view.shape[1]]
+    np.copyto(sub_d, np.inf, where=~reach)
     return CoarseShortestPathTree(
         grid, mask, start, distance, np.empty(0, np.int64), np.empty(0, np.int64),
         _factor=f, _origin=(y0, x0), _cpred=pred.astype(np.int64), _cshape=(hc, wc), _node_of_block=node_of,
-        _block_cells=blocks, _reached=int(np.count_nonzero(reach)),
+        _block_cells=blocks, _reached=int(np.count_nonzero(reach)), _reach=reach,
     )
 
 

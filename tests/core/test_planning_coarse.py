@@ -68,3 +68,74 @@ def test_start_in_a_pocket_moves_to_the_floor_nearby():
     assert not (19 < tree.start[0] < 40 and 19 < tree.start[1] < 40)
     assert np.isfinite(tree.distance).sum() > 1000
     assert planning.plan_path(g, np.array([3.05, 3.05]), np.array([0.5, 0.5])) is not None
+
+
+def _naive_coarse_graph(reach: np.ndarray, f: int):
+    """The block quotient graph by plain loops, edges per node in _coarse_graph's direction order."""
+    h, w = reach.shape
+    hc, wc = -(-h // f), -(-w // f)
+    r = np.zeros((hc * f, wc * f), dtype=bool)
+    r[:h, :w] = reach
+
+    def node(y, x):
+        return 0 <= y < hc and 0 <= x < wc and r[y * f : (y + 1) * f, x * f : (x + 1) * f].any()
+
+    def eh(y, x):  # (y, x) -> (y, x + 1)
+        return (
+            0 <= y < hc
+            and 0 <= x < wc - 1
+            and any(r[y * f + i, x * f + f - 1] and r[y * f + i, (x + 1) * f] for i in range(f))
+        )
+
+    def ev(y, x):  # (y, x) -> (y + 1, x)
+        return (
+            0 <= y < hc - 1
+            and 0 <= x < wc
+            and any(r[y * f + f - 1, x * f + j] and r[(y + 1) * f, x * f + j] for j in range(f))
+        )
+
+    def sq(y, x):
+        return eh(y, x) and eh(y + 1, x) and ev(y, x) and ev(y, x + 1)
+
+    d = np.sqrt(2.0) * f
+    rules = (
+        (0, 1, f, lambda y, x: eh(y, x)), (0, -1, f, lambda y, x: eh(y, x - 1)),
+        (1, 0, f, lambda y, x: ev(y, x)), (-1, 0, f, lambda y, x: ev(y - 1, x)),
+        (1, 1, d, lambda y, x: sq(y, x)), (-1, -1, d, lambda y, x: sq(y - 1, x - 1)),
+        (1, -1, d, lambda y, x: sq(y, x - 1)), (-1, 1, d, lambda y, x: sq(y - 1, x)),
+    )  # fmt: skip
+    cells = [y * wc + x for y in range(hc) for x in range(wc) if node(y, x)]
+    index = {c: i for i, c in enumerate(cells)}
+    indptr, indices, data = [0], [], []
+    for c in cells:
+        y, x = divmod(c, wc)
+        for dy, dx, cost, ok in rules:
+            if ok(y, x):
+                indices.append(index[(y + dy) * wc + x + dx])
+                data.append(cost)
+        indptr.append(len(indices))
+    return np.array(indptr), np.array(indices), np.array(data, dtype=float), np.array(cells)
+
+
+def test_coarse_graph_equals_a_naive_construction():
+    rng = np.random.default_rng(11)
+    for shape, p in (((23, 31), 0.75), ((40, 17), 0.9), ((9, 9), 0.5)):
+        reach = rng.random(shape) < p
+        g, cells, _ = planning._coarse_graph(reach, 2)
+        indptr, indices, data, ref_cells = _naive_coarse_graph(reach, 2)
+        assert np.array_equal(cells, ref_cells)
+        assert np.array_equal(g.indptr, indptr)
+        assert np.array_equal(g.indices, indices)
+        assert np.array_equal(g.data, data)
+
+
+def test_reachable_mask_equals_finite_distances():
+    g = office_like()
+    for start in ((3.0, 3.0), (30.0, 20.0), (25.0, 5.0)):
+        tree = planning.shortest_path_tree(g, np.array(start))
+        assert isinstance(tree, planning.CoarseShortestPathTree)
+        assert np.array_equal(tree.reachable(), np.isfinite(tree.distance))
+    small = Grid2D(g.cells[:60, :60].copy(), (0.0, 0.0), 0.1)
+    tree = planning.shortest_path_tree(small, np.array([1.0, 1.0]))
+    assert not isinstance(tree, planning.CoarseShortestPathTree)
+    assert np.array_equal(tree.reachable(), np.isfinite(tree.distance))

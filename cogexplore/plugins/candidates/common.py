@@ -8,6 +8,7 @@ path planning afterwards reuses it).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,7 +37,7 @@ class Point:
 def reachability(grid: Grid2D, pose: Pose) -> tuple[ShortestPathTree, np.ndarray]:
     """The shortest-path tree from the robot and the mask of reachable cells."""
     tree = shortest_path_tree(grid, pose.xy)
-    return tree, np.isfinite(tree.distance)
+    return tree, tree.reachable()
 
 
 def frontier_mask(grid: Grid2D, reachable: np.ndarray) -> np.ndarray:
@@ -60,15 +61,14 @@ def frontier_points(
     Returns (iy, ix) arrays of the chosen cells and the cluster sizes.
     """
     mask = frontier_mask(grid, reachable)
-    rows = np.flatnonzero(mask.any(axis=1))
-    if rows.size == 0:
+    # The (sparse) frontier cells in row-major order; flatnonzero of the whole contiguous mask is
+    # much faster than nonzero of a window of it.
+    ys, xs = np.divmod(np.flatnonzero(mask), mask.shape[1])
+    if ys.size == 0:
         return np.empty((2, 0), np.int64), np.empty(0, np.int64)
-    cols = np.flatnonzero(mask.any(axis=0))
-    y0, x0 = rows[0], cols[0]
-    labels, n = ndimage.label(mask[y0 : rows[-1] + 1, x0 : cols[-1] + 1], structure=_EIGHT)
-    ys, xs = np.nonzero(labels)
-    lab = labels[ys, xs].astype(np.int64)
-    ys, xs = ys + y0, xs + x0
+    y0, x0 = int(ys[0]), int(xs.min())
+    labels, n = ndimage.label(mask[y0 : int(ys[-1]) + 1, x0 : int(xs.max()) + 1], structure=_EIGHT)
+    lab = labels[ys - y0, xs - x0].astype(np.int64)
     if split_m > 0:
         b = max(1, int(round(split_m / grid.resolution)))
         bw = (grid.shape[1] + b - 1) // b
@@ -109,11 +109,11 @@ def block_points(
     ny, nx = -(-(y1 - ya) // block), -(-(x1 - xa) // block)
     tile = np.zeros((ny * block, nx * block), dtype=bool)
     tile[y0 - ya : y1 - ya, x0 - xa : x1 - xa] = reachable[y0:y1, x0:x1]
-    cells = tile.reshape(ny, block, nx, block).transpose(0, 2, 1, 3).reshape(ny, nx, block * block)
     order = _centre_order(block)
-    ranked = cells[:, :, order]
-    has = ranked.any(axis=2)
-    pick = order[np.argmax(ranked, axis=2)]  # first reachable cell in centre-first order
+    # (block², ny, nx): the tiles' cells in centre-first order, gathered in one go.
+    ranked = tile.reshape(ny, block, nx, block)[:, order // block, :, order % block]
+    has = ranked.any(axis=0)
+    pick = order[np.argmax(ranked, axis=0)]  # first reachable cell in centre-first order
     ty, tx = np.nonzero(has)
     p = pick[ty, tx]
     return ya + ty * block + p // block, xa + tx * block + p % block
@@ -168,14 +168,21 @@ def floor_points(
 ) -> list[Point]:
     """Points on the floor (z = 0) at cell centres."""
     xy = grid.index_to_world(iy, ix).reshape(-1, 2)
+    # Pose.distance_to for every point at once: the same differences and the same dot product
+    # per point (np.linalg.norm of a vector is sqrt(x.dot(x))), without its per-call overhead.
+    diff = np.empty((xy.shape[0], 3))
+    diff[:, 0] = pose.x - xy[:, 0]
+    diff[:, 1] = pose.y - xy[:, 1]
+    diff[:, 2] = pose.z - 0.0
     out = []
     for k in range(xy.shape[0]):
         xyz = (float(xy[k, 0]), float(xy[k, 1]), 0.0)
+        row = diff[k]
         out.append(
             Point(
                 kind,
                 xyz,
-                pose.distance_to(xyz),
+                math.sqrt(row.dot(row)),
                 float(distance[iy[k], ix[k]]) if with_path else None,
                 new=bool(new[k]) if new is not None else False,
             )

@@ -1,14 +1,19 @@
 """The default mapper: a dense 3D log-odds voxel grid integrated with vectorised ray traversal.
 
 Same update rule as OctoMap (hit/miss log-odds, clamping, occupied wins over free within one
-scan, the end voxel of a ray is not freed), but stored as one numpy array and updated for a whole
-scan at once: the traversal of all rays is enumerated by :mod:`.raytrace`, the free update is a
+scan, the end voxel of a ray is not freed, every voxel updated at most once per scan), but stored as
+one numpy array and updated for a whole scan at once. Two interchangeable implementations produce
+the same map bit for bit: with numba installed, one compiled pass traverses all rays, drops the
+rays' duplicate voxels with a byte mask and updates each voxel once (:mod:`.scan_kernel`);
+otherwise the traversal of all rays is enumerated by :mod:`.raytrace` and the free update is a
 gather/add/scatter that is idempotent under duplicate keys (every duplicate computes the same new
-value from the same old one), so no sort or ``unique`` is needed. The grid grows in x/y as the
-robot explores (or stays inside fixed ``bounds_m``); z spans [z_min_m, z_max_m].
+value from the same old one). The grid grows in x/y as the robot explores (or stays inside fixed
+``bounds_m``); z spans [z_min_m, z_max_m].
 
-The 2D traversability view is kept incrementally: each scan marks the x/y box it touched and only
-those columns (plus the inflation radius) are re-read at the next :meth:`traversability` call.
+The 2D traversability view is kept incrementally: a scan marks the columns holding a voxel whose
+state (unknown / free / occupied) may have changed in the floor or body band (or, for a scan of a
+largely unseen area on the numpy path, its whole x/y box), and only those are re-read at the next
+:meth:`traversability` call; the inflation is updated only around columns whose occupancy flipped.
 """
 
 from __future__ import annotations
@@ -23,10 +28,26 @@ from cogexplore.core.errors import ConfigError
 from cogexplore.core.grid import Grid2D
 from cogexplore.core.interfaces import Mapper, PluginContext
 from cogexplore.core.types import LidarScan
-from cogexplore.plugins.mapper.raytrace import clip_lengths, traversed_keys
+from cogexplore.plugins.mapper.raytrace import clip_lengths, end_voxels, traversed_keys
 from cogexplore.plugins.mapper.traversability import ColumnMap
 
 log = logging.getLogger(__name__)
+
+_KERNEL: object = None
+
+
+def _scan_kernel():
+    """:func:`.scan_kernel.update_scan`, or None without numba (imported on first use: numba is slow to load)."""
+    global _KERNEL
+    if _KERNEL is None:
+        try:
+            from cogexplore.plugins.mapper.scan_kernel import update_scan
+
+            _KERNEL = update_scan
+        except ImportError:
+            log.debug("numba not installed: mapper=voxel uses the numpy scan update")
+            _KERNEL = False
+    return _KERNEL or None
 
 
 #: Returns are pulled back towards the sensor by this fraction of a voxel, so that a surface lying
@@ -121,6 +142,11 @@ class VoxelMapper(Mapper):
     """Dense 3D log-odds occupancy grid; the default mapper."""
 
     Config = VoxelMapperConfig
+    #: Above this many possibly-changed voxels in a scan (a fresh area), the scan's whole x/y box
+    #: is re-read instead of single columns.
+    WATCH_LIMIT = 60_000
+    #: Use the compiled scan update (:mod:`.scan_kernel`) when numba is installed.
+    use_kernel = True
 
     def __init__(self, config: VoxelMapperConfig | None = None, context: PluginContext | None = None) -> None:
         super().__init__(config, context)
@@ -132,6 +158,8 @@ class VoxelMapper(Mapper):
         self._lmin = np.float32(logodds(cfg.clamp_min))
         self._lmax = np.float32(logodds(cfg.clamp_max))
         self._thr = np.float32(logodds(cfg.occupancy_threshold))
+        # Lowest value whose state a free update can change (None: any value can, re-read windows).
+        self._watch_min = np.float32(min(self._thr, 0.0)) if self._miss <= 0 else None
         self.reset()
 
     # -- state -----------------------------------------------------------------------------------
@@ -153,7 +181,11 @@ class VoxelMapper(Mapper):
                 math.ceil(y1 * inv - 1e-6),
             )
         self._bands = band_layers(cfg, self._iz0, self._nz)
+        k0, k1, b0, b1 = self._bands
+        self._watch_layers = (min(k0, b0), max(k1, b1))
         self._grid: Grid2D | None = None
+        self._mark = np.zeros(0, dtype=np.uint8)
+        self._free_buf = np.empty(0, dtype=np.int64)
         self.scans = 0
 
     def _alloc(self, gx0: int, gy0: int, gx1: int, gy1: int) -> None:
@@ -200,16 +232,21 @@ class VoxelMapper(Mapper):
         o = np.asarray(scan.origin, dtype=np.float64).reshape(3)
         r = np.asarray(scan.ranges, dtype=np.float64).reshape(-1)
         dirs = np.asarray(scan.directions, dtype=np.float64).reshape(-1, 3)
-        valid = ~np.isnan(r) & (r > 0)
+        valid = r > 0  # also drops NaN
         hit = valid & (r <= scan.max_range)  # inf never passes
         free_len = min(float(self.config.max_free_range_m), float(scan.max_range))
-        lengths = np.where(hit, r - HIT_BACKOFF * self._res, free_len)[valid]
-        d = dirs[valid]
-        hit = hit[valid]
+        lengths = np.where(hit, r - HIT_BACKOFF * self._res, free_len)
+        if valid.all():
+            d = dirs
+        else:
+            lengths, d, hit = lengths[valid], dirs[valid], hit[valid]
         if lengths.size == 0:
             return
-        ends = o[None, :2] + d[:, :2] * lengths[:, None]
-        self._ensure_extent(np.array([np.minimum(ends.min(axis=0), o[:2]), np.maximum(ends.max(axis=0), o[:2])]))
+        ex = o[0] + d[:, 0] * lengths
+        ey = o[1] + d[:, 1] * lengths
+        self._ensure_extent(
+            np.array([[min(ex.min(), o[0]), min(ey.min(), o[1])], [max(ex.max(), o[0]), max(ey.max(), o[1])]])
+        )
         inv = 1.0 / self._res
         start = o * inv - np.array([self._ix0, self._iy0, self._iz0], dtype=np.float64)
         shape = (self._nx, self._ny, self._nz)
@@ -220,18 +257,48 @@ class VoxelMapper(Mapper):
             return
         lv = lengths * inv
         lc = clip_lengths(start, d, lv, shape)
-        # Platform-width keys: numpy gathers and scatters with them faster than with int32.
-        keys = traversed_keys(start, d, lc, self._strides).astype(np.intp)
+        ends = end_voxels(start, d, lc)
         sx, sy, sz = self._strides
-        start_key = int(start[0]) * sx + int(start[1]) * sy + int(start[2]) * sz
-
+        s0 = np.floor(start).astype(np.int64)
+        start_key = int(s0[0]) * sx + int(s0[1]) * sy + int(s0[2]) * sz
         hit &= lc >= lv - 1e-9  # a return outside the volume marks nothing occupied
-        end_vox = np.floor(start[None, :] + d[hit] * lc[hit, None]).astype(np.int64)
+        end_vox = ends[hit]
         occ_keys = end_vox[:, 0] * sx + end_vox[:, 1] * sy + end_vox[:, 2] * sz
+        kernel = _scan_kernel() if self.use_kernel else None
+        if kernel is not None:
+            self._update_compiled(kernel, start, d, lc, s0, ends, occ_keys, start_key)
+        else:
+            self._update_numpy(start, d, lc, s0, ends, occ_keys, start_key)
+        self._cols.mark_visited(int(start[0]), int(start[1]))
+        self._grid = None
+        self.scans += 1
 
+    def _update_compiled(self, kernel, start, d, lc, s0, ends, occ_keys, start_key) -> None:
+        """The scan update in one compiled pass (see :mod:`.scan_kernel`); same map as :meth:`_update_numpy`."""
+        crossings = int(np.abs(ends - s0[None, :]).sum()) + 1
+        if self._free_buf.size < crossings:
+            self._free_buf = np.empty(max(crossings, 2 * self._free_buf.size), dtype=np.int64)
+        if self._mark.size != self._flat.size:
+            self._mark = np.zeros(self._flat.size, dtype=np.uint8)
+        zlo, zhi = self._watch_layers
+        _, changed = kernel(
+            self._flat, self._mark, self._cols.pending.reshape(-1), start.astype(np.float32),
+            np.ascontiguousarray(d, dtype=np.float32), lc.astype(np.float32), s0, ends,
+            np.asarray(self._strides, dtype=np.int64), occ_keys, start_key,
+            self._miss, self._lmin, self._hit, self._lmax, self._thr, self._nz, zlo, zhi, self._free_buf,
+        )  # fmt: skip
+        if changed:
+            self._cols.note_pending()
+
+    def _update_numpy(self, start, d, lc, s0, ends, occ_keys, start_key) -> None:
+        """The scan update with numpy: all crossings (duplicates included), then gather/update/scatter."""
+        keys = traversed_keys(start, d, lc, self._strides, ends)
         flat = self._flat
         old_occ = flat.take(occ_keys)
         v = flat.take(keys)
+        # Voxels whose state (unknown / free / occupied) the free update may change: the update
+        # never raises a value (miss <= 0), so a voxel already free below both 0 and the threshold stays so.
+        watch = np.flatnonzero(v >= self._watch_min) if self._watch_min is not None else None
         v += self._miss
         np.maximum(v, self._lmin, out=v)
         flat[keys] = v
@@ -243,13 +310,17 @@ class VoxelMapper(Mapper):
         v[v == 0] = np.float32(1e-6)  # 0 means "never observed"
         flat[occ_keys] = v
 
-        seg_end = start[None, :2] + d[:, :2] * lc[:, None]
-        lo = np.floor(np.minimum(seg_end.min(axis=0), start[:2])).astype(int)
-        hi = np.floor(np.maximum(seg_end.max(axis=0), start[:2])).astype(int) + 1
-        self._cols.mark_dirty(lo[1], hi[1], lo[0], hi[0])
-        self._cols.mark_visited(int(start[0]), int(start[1]))
-        self._grid = None
-        self.scans += 1
+        if watch is not None and watch.size <= self.WATCH_LIMIT:
+            # Only the columns of voxels that may have changed state are re-read.
+            hit_changed = (old_occ == 0) | (self._occupied(old_occ) != self._occupied(v))
+            cand = np.concatenate([keys[watch], occ_keys[hit_changed], [start_key]])
+            z = cand % self._nz
+            zlo, zhi = self._watch_layers
+            self._cols.mark_columns(cand[(z >= zlo) & (z < zhi)] // self._nz)
+        else:
+            lo = np.minimum(ends[:, :2].min(axis=0), s0[:2])
+            hi = np.maximum(ends[:, :2].max(axis=0), s0[:2]) + 1
+            self._cols.mark_dirty(int(lo[1]), int(hi[1]), int(lo[0]), int(hi[0]))
 
     # -- queries ---------------------------------------------------------------------------------
     def query(self, points: np.ndarray) -> np.ndarray:
@@ -281,7 +352,7 @@ class VoxelMapper(Mapper):
     def traversability(self) -> Grid2D:
         """The inflated 2D floor view; the same object until the next :meth:`integrate`."""
         if self._grid is None:
-            self._cols.refresh(self._read_columns)
+            self._cols.refresh(self._read_columns, self._read_column_list)
             self._grid = self._cols.grid()
         return self._grid
 
@@ -294,3 +365,15 @@ class VoxelMapper(Mapper):
                 empty if k1 <= k0 else (cols[:, :, k0:k1] != 0).any(axis=2)
             )
         return self._any_occupied(cols[:, :, b0:b1]), (cols[:, :, k0:k1] != 0).any(axis=2)
+
+    def _read_column_list(self, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(occupied, observed) of listed columns (local flat indices ``iy * nx + ix``)."""
+        k0, k1, b0, b1 = self._bands
+        lo, hi = self._watch_layers
+        if hi <= lo:
+            empty = np.zeros(cols.size, dtype=bool)
+            return empty, empty.copy()
+        v = self._flat[(cols * self._nz + lo)[:, None] + np.arange(hi - lo)[None, :]]
+        occ = self._any_occupied(v[:, b0 - lo : b1 - lo]) if b1 > b0 else np.zeros(cols.size, dtype=bool)
+        known = (v[:, k0 - lo : k1 - lo] != 0).any(axis=1) if k1 > k0 else np.zeros(cols.size, dtype=bool)
+        return occ, known

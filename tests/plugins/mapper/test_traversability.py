@@ -2,7 +2,7 @@ import numpy as np
 from scipy import ndimage
 
 from cogexplore.core.grid import FREE, OCCUPIED, UNKNOWN
-from cogexplore.plugins.mapper.traversability import ColumnMap, classify, disk, inflate
+from cogexplore.plugins.mapper.traversability import ColumnMap, classify, disk, disk_count, inflate
 
 
 def test_rectangle_inflation_equals_disk_dilation():
@@ -38,3 +38,41 @@ def test_window_refresh_matches_a_full_recompute():
     assert (cm.cells == classify(occ2, known2, 4.0)).all()
     g = cm.grid()
     assert g.origin == (-5.0, -4.0) and g.cells is not cm.cells
+
+
+def test_disk_count_is_positive_exactly_where_inflation_reaches():
+    occ = np.random.default_rng(1).random((60, 90)) < 0.03
+    for radius in (1.0, 4.0, 4.5):
+        assert ((disk_count(occ, radius) > 0) == inflate(occ, radius)).all()
+
+
+def test_column_updates_and_resize_match_a_full_recompute():
+    """Random column flips through both re-read paths, then a growth of the raster: the cells always
+    equal classify() of the whole evidence."""
+    rng = np.random.default_rng(5)
+    cm = ColumnMap(0.1, 0.4)
+    cm.resize(0, 0, 70, 50)
+    occ = rng.random((50, 70)) < 0.02
+    known = rng.random((50, 70)) < 0.6
+    window = lambda y0, y1, x0, x1: (occ[y0:y1, x0:x1], known[y0:y1, x0:x1])  # noqa: E731
+    columns = lambda flat: (occ.reshape(-1)[flat], known.reshape(-1)[flat])  # noqa: E731
+    cm.mark_all_dirty()
+    cm.refresh(window, columns)
+    for step in range(12):
+        flat = rng.choice(occ.size, size=40, replace=False)
+        occ.reshape(-1)[flat[:20]] ^= True
+        known.reshape(-1)[flat[20:]] ^= True
+        if step % 3 == 0:  # a window covering some of them, columns for the rest
+            ys, xs = np.divmod(flat, 70)
+            cm.mark_dirty(int(ys.min()), int(ys.max()) + 1, 0, 35)
+            cm.mark_columns(flat[xs >= 35])
+        else:
+            cm.mark_columns(flat)
+        cm.refresh(window, columns)
+        assert (cm.cells == classify(occ, known, 4.0)).all()
+    cm.resize(-10, -5, 80, 60)  # grows on every side: footprints at the old border reach out
+    big_occ = np.zeros((65, 90), dtype=bool)
+    big_known = np.zeros_like(big_occ)
+    big_occ[5:55, 10:80], big_known[5:55, 10:80] = occ, known
+    cm.refresh(window, columns)
+    assert (cm.cells == classify(big_occ, big_known, 4.0)).all()
