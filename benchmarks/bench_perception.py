@@ -4,6 +4,9 @@ Observations come from the built-in simulator (office1, FE1 start, driving along
 shortest path) with its three body cameras, at the default 160×120 and at 320×240 for comparison;
 if the simulator plugin cannot be loaded, from the small box-world renderer used by the tests.
 Also timed: the VLM describer's image preparation (tiling + PNG/base64 encoding), without a model.
+The simulator's frames are rendered in full while observing (RGB stays lazy: the VLM image
+preparation shades it), so that detection and description are timed on ready frames; ``benchmarks/bench_sim.py`` times the detector's fast path
+on lazy frames.
 
     python benchmarks/bench_perception.py [--steps 40] [--repeats 3]
 """
@@ -55,8 +58,10 @@ def sim_observations(task: Task, steps: int, width: int, height: int) -> tuple[l
             break
         t0 = time.perf_counter()
         res = env.move_along(path, 1.0)
-        t_obs += time.perf_counter() - t0
         obs = res.observation
+        for frame in obs.cameras.values():  # render the lazy frames now, so perception is timed alone
+            frame.depth, frame.instance_ids, frame.region_ids  # noqa: B018
+        t_obs += time.perf_counter() - t0
         out.append(obs)
         if res.reached_end:
             break
@@ -142,7 +147,7 @@ def main() -> None:
         for key in ("detect", "describe", "step"):
             label = "detect+describe" if key == "step" else key
             print(f"  {label:16s} {summary(times[key])}")
-        print(f"  {'env observe':16s} mean {obs_ms:7.2f} ms (move + render, for scale)")
+        print(f"  {'env observe':16s} mean {obs_ms:7.2f} ms (move + full render, for scale)")
         print(f"  {'vlm images':16s} mean {vlm_ms:7.2f} ms (tile + PNG + base64, no model call)")
         print(f"  perception / observe ratio: {means[(w, h)] / max(obs_ms, 1e-9):.2f}")
     print(f"\nratio 320x240 / 160x120 detect+describe: {means[(320, 240)] / means[(160, 120)]:.2f}")

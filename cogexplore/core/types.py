@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -94,6 +95,57 @@ class CameraFrame:
         d_cam /= np.linalg.norm(d_cam)
         rot = self.camera_to_world[:3, :3]
         return self.camera_to_world[:3, 3].copy(), rot @ d_cam
+
+    def visible_instances(self, accept: Callable[[str], bool]) -> list["InstancePixels"]:
+        """The visible object instances whose class label passes ``accept``, ascending by id.
+
+        An optional query for simulated frames (those with ``instance_ids``; others give ``[]``):
+        a consumer that only cares about a few classes asks for them instead of scanning the full
+        arrays, so that a lazy frame can render just the pixels around those objects. Every
+        answer is exact: each :class:`InstancePixels` holds the frame's ``instance_ids`` and
+        ``depth`` cut to a box containing all of the instance's pixels. This default reads the
+        full arrays (boxes = the whole frame); a simulator's frame may answer it more cheaply.
+        """
+        ids, labels = self.instance_ids, self.instance_labels
+        if ids is None or not labels:
+            return []
+        per_id = np.bincount(np.maximum(ids.reshape(-1), -1) + 1)[1:]
+        h, w = ids.shape
+        out = []
+        for iid in np.flatnonzero(per_id).tolist():
+            label = labels.get(iid)
+            if label is not None and accept(label):
+                out.append(InstancePixels(iid, label, (0, 0, w, h), ids, self.depth))
+        return out
+
+
+@dataclass
+class InstancePixels:
+    """The pixels of one visible instance in a simulated camera frame (see
+    :meth:`CameraFrame.visible_instances`).
+
+    ``box`` (x0, y0, x1, y1; exclusive max) contains every pixel of the instance; ``instance_ids``
+    and ``depth`` are the frame's arrays cut to the box (``frame.depth[y0:y1, x0:x1]``), other
+    instances and background included. Treat them as read-only (they may be views).
+    """
+
+    instance_id: int
+    label: str
+    box: tuple[int, int, int, int]
+    instance_ids: np.ndarray  # (y1 - y0, x1 - x0) int32
+    depth: np.ndarray  # (y1 - y0, x1 - x0) float32
+
+    @property
+    def mask(self) -> np.ndarray:
+        """The instance's pixels within the box, (y1 - y0, x1 - x0) bool."""
+        return self.instance_ids == self.instance_id
+
+    def full_mask(self, shape: tuple[int, int]) -> np.ndarray:
+        """The instance's pixels as a mask of the whole frame of ``shape`` (H, W)."""
+        x0, y0, x1, y1 = self.box
+        out = np.zeros(shape, dtype=bool)
+        out[y0:y1, x0:x1] = self.mask
+        return out
 
 
 @dataclass

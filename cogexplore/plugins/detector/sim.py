@@ -7,18 +7,23 @@ side table for a coffee table) and random clutter produce false positives; confi
 false detections are drawn from overlapping distributions. The instance's visible pixels are the
 mask. Detections are projected to 3D through the depth image and fused into tracks (see
 :mod:`.projection` and :mod:`.fusion`). All randomness comes from the episode seed.
+
+Frames are asked only for the instances of classes that can match a requested label
+(:meth:`CameraFrame.visible_instances`), so a lazy simulator frame renders just the pixels around
+them; only clutter, which needs the background, reads a whole frame.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from cogexplore.core.interfaces import Detector, PluginContext
 from cogexplore.core.labels import canonical_label, query_class_score
-from cogexplore.core.types import CameraFrame, Detection, ObjectPoint, Observation
+from cogexplore.core.types import CameraFrame, Detection, InstancePixels, ObjectPoint, Observation
 from cogexplore.plugins.detector.fusion import FusionConfig, TrackFuser
 from cogexplore.plugins.detector.projection import box_of_mask, depth_segment_box, project_mask
 
@@ -159,6 +164,7 @@ class SimDetector(Detector):
         }
         self._score_cache: dict[tuple[str, str], float] = {}
         self._confusion_cache: dict[tuple[str, str], float] = {}
+        self._relevant_cache: dict[tuple[str, ...], Callable[[str], bool]] = {}
         self.fuser = TrackFuser(c.fusion)
         self._rng = self.rng("detect")
         self.last_detections: list[Detection] = []
@@ -213,41 +219,58 @@ class SimDetector(Detector):
         self.last_detections = out
         return out
 
+    def _relevant(self, labels: list[str]) -> Callable[[str], bool]:
+        """Predicate on object classes: can an instance of the class be detected as one of ``labels``
+        (a true match or a confusion)? Instances of other classes draw no random numbers."""
+        c = self.config
+        key = tuple(labels)
+        if key in self._relevant_cache:
+            return self._relevant_cache[key]
+        verdict: dict[str, bool] = {}
+
+        def accept(cls: str) -> bool:
+            if cls not in verdict:
+                verdict[cls] = any(
+                    self._score(lbl, cls) >= c.match_threshold or self._confusion(lbl, cls) > 0.0
+                    for lbl in labels
+                )
+            return verdict[cls]
+
+        self._relevant_cache = {key: accept}  # the labels rarely change within an episode
+        return accept
+
     def _detect_frame(self, frame: CameraFrame, labels: list[str]) -> list[Detection]:
         c = self.config
         out: list[Detection] = []
-        ids = frame.instance_ids
-        if ids is not None and frame.instance_labels:
-            # Instance ids are small non-negative integers (negative = none): count them in one pass.
-            per_id = np.bincount(np.maximum(ids.reshape(-1), -1) + 1)[1:]
-            uniq = np.flatnonzero(per_id)
-            counts = per_id[uniq]
-            for iid, count in zip(uniq.tolist(), counts.tolist()):
-                if count < c.min_pixels or iid not in frame.instance_labels:
-                    continue
-                cls = frame.instance_labels[iid]
-                mask = ids == iid
-                d = frame.depth[mask]
-                d = d[np.isfinite(d)]
-                if d.size == 0 or float(np.median(d)) > c.max_range_m:
-                    continue
-                quality = self.visibility(float(np.median(d)), count)
-                best: tuple[float, str] | None = None
-                for label in labels:
-                    score = self._score(label, cls)
-                    if score >= c.match_threshold:
-                        p, true = c.p_detect_max * quality * score, True
-                    else:
-                        w = self._confusion(label, cls)
-                        if w <= 0.0:
-                            continue
-                        p, true = min(1.0, c.false_positive_scale * w * quality), False
-                    if self._rng.random() < p:
-                        conf = self._confidence(true, quality)
-                        if conf >= c.min_confidence and (best is None or conf > best[0]):
-                            best = (conf, label)
-                if best is not None:  # one box per instance, as after non-maximum suppression
-                    out.append(self._make(frame, best[1], best[0], mask))
+        # Only the instances of relevant classes, in ascending id order; a simulated frame renders
+        # just the pixels around them (CameraFrame.visible_instances).
+        for inst in frame.visible_instances(self._relevant(labels)):
+            local = inst.mask
+            count = int(np.count_nonzero(local))
+            if count < c.min_pixels:
+                continue
+            cls = inst.label
+            d = inst.depth[local]
+            d = d[np.isfinite(d)]
+            if d.size == 0 or float(np.median(d)) > c.max_range_m:
+                continue
+            quality = self.visibility(float(np.median(d)), count)
+            best: tuple[float, str] | None = None
+            for label in labels:
+                score = self._score(label, cls)
+                if score >= c.match_threshold:
+                    p, true = c.p_detect_max * quality * score, True
+                else:
+                    w = self._confusion(label, cls)
+                    if w <= 0.0:
+                        continue
+                    p, true = min(1.0, c.false_positive_scale * w * quality), False
+                if self._rng.random() < p:
+                    conf = self._confidence(true, quality)
+                    if conf >= c.min_confidence and (best is None or conf > best[0]):
+                        best = (conf, label)
+            if best is not None:  # one box per instance, as after non-maximum suppression
+                out.append(self._make(_cut_to(frame, inst), best[1], best[0], inst.full_mask(frame.shape)))
         if c.clutter_rate > 0 and self._rng.random() < c.clutter_rate:
             det = self._clutter(frame, labels)
             if det is not None:
@@ -286,3 +309,23 @@ class SimDetector(Detector):
 
     def object_points(self) -> list[ObjectPoint]:
         return self.fuser.object_points()
+
+
+def _cut_to(frame: CameraFrame, inst: InstancePixels) -> CameraFrame:
+    """A frame with ``frame``'s camera whose depth is known only inside the instance's box (inf
+    elsewhere): all that projecting the instance's mask reads (its pixels and the centroid pixel,
+    which lies in the mask's bounding box), without rendering the rest of a lazy frame."""
+    h, w = frame.shape
+    x0, y0, x1, y1 = inst.box
+    if (x0, y0, x1, y1) == (0, 0, w, h):
+        depth = inst.depth
+    else:
+        depth = np.full((h, w), np.inf, dtype=np.float32)
+        depth[y0:y1, x0:x1] = inst.depth
+    return CameraFrame(
+        name=frame.name,
+        rgb=None,
+        depth=depth,
+        intrinsics=frame.intrinsics,
+        camera_to_world=frame.camera_to_world,
+    )

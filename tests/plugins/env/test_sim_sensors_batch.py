@@ -1,4 +1,4 @@
-"""Batched camera rendering, lazy shading and the per-world ground-truth cache of the simulator."""
+"""Camera rendering (lazy frames, cameras of different sizes, lazy shading) and the per-world ground-truth cache of the simulator."""
 
 from __future__ import annotations
 
@@ -68,7 +68,7 @@ def test_batched_cameras_of_different_sizes_match_single_renders(write_scene):
     assert np.isinf(batch[0].depth).sum() < np.isinf(far).sum()
 
 
-def test_rgb_is_shaded_once_on_first_read(write_scene, monkeypatch):
+def test_frames_are_cast_on_first_read_and_shaded_once(write_scene, monkeypatch):
     env, _ = make_env(write_scene(SCENE))
     calls = []
     cast = type(env.world).cast_rays
@@ -76,15 +76,21 @@ def test_rgb_is_shaded_once_on_first_read(write_scene, monkeypatch):
                         lambda self, which, rays: calls.append((which, len(rays))) or cast(self, which, rays))
     obs = env.observe()
     cams = obs.cameras
-    n_pixels = sum(f.depth.size for f in cams.values())
-    # One cast for the lidar, one for all three cameras; no glass cast until an image is read.
-    assert [c for c in calls if c[0] == "camera"] == [("camera", n_pixels)]
-    assert not [c for c in calls if c[0] == "glass"]
+    # Only the lidar is cast while no camera array has been read; the shape is known without a render.
+    assert [c[0] for c in calls] == ["lidar"]
+    assert cams["front"].shape == (120, 160)
+    assert [c[0] for c in calls] == ["lidar"]
+    n_pixels = cams["front"].depth.size
+    assert calls[1:] == [("camera", n_pixels)]
+    ids, regions = cams["front"].instance_ids, cams["front"].region_ids
+    assert ids.shape == regions.shape == (120, 160) and calls[1:] == [("camera", n_pixels)]
+    # No glass cast until an image is read, then one per camera, once.
     front = cams["front"].rgb
     assert front.shape == cams["front"].shape + (3,) and front.dtype == np.uint8
-    assert len([c for c in calls if c[0] == "glass"]) == 1
+    assert [c for c in calls if c[0] == "glass"] == [("glass", n_pixels)]
+    assert cams["front"].rgb is front
     left, right = cams["left"].rgb, cams["right"].rgb
-    assert len([c for c in calls if c[0] == "glass"]) == 1  # the batch was shaded together
+    assert [c[0] for c in calls[1:]] == ["camera", "glass", "camera", "glass", "camera", "glass"]
     assert left.std() > 0 and right.std() > 0
 
 

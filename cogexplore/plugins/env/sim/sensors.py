@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from cogexplore.core.types import CameraFrame, LidarScan, Pose
+from cogexplore.core.types import CameraFrame, InstancePixels, LidarScan, Pose
 from cogexplore.plugins.env.sim.world import (
     CEILING_RGB,
     KIND_GLASS,
@@ -140,31 +141,316 @@ class _Shading:
         return self._rgb
 
 
-class SimCameraFrame(CameraFrame):
-    """A simulated :class:`CameraFrame` whose ``rgb`` is shaded when first read (see :class:`_Shading`).
+#: Whether :meth:`SimCameraFrame.visible_instances` casts only the rays around the requested objects.
+#: False makes it render the whole frame and read the arrays (the reference the fast path must
+#: match exactly: equivalence tests and benchmarks switch it off).
+PARTIAL_RENDERS = True
 
-    Reading, copying, pickling or comparing a frame all see the full image.
+#: Object points closer than this to a camera's image plane are handled by the near-plane rule of
+#: :func:`projected_box`.
+NEAR_M = 0.05
+#: Pixels added on each side of the pixels whose centres lie within an object's projection (the
+#: rounding of float32 rays and meshes moves a hit by far less than a pixel).
+BOX_MARGIN_PX = 1
+
+
+def projected_box(vertices: np.ndarray, model: CameraModel, c2w: np.ndarray) -> tuple[int, int, int, int] | None:
+    """A pixel box (x0, y0, x1, y1; exclusive max) holding every pixel whose ray can hit the convex
+    hull of ``vertices`` (world frame), or None when no pixel's ray can.
+
+    The hull's part at least ``NEAR_M`` in front of the camera projects inside the projection of its
+    vertices there and of the points where segments between vertices cross that plane. A pixel ray
+    meets the rest (0 < depth < ``NEAR_M``) only within ``NEAR_M`` × the frustum's corner slope of
+    the optical centre, so an object that close to the camera gets the whole frame.
+    """
+    origin = c2w[:3, 3]
+    cam = (vertices - origin) @ c2w[:3, :3]  # columns of the rotation: right, down, forward
+    fx, fy, cx, cy = model.intrinsics()
+    w, h = model.width, model.height
+    front = cam[:, 2] >= NEAR_M
+    if not front.all():
+        if _close(vertices.min(axis=0), vertices.max(axis=0), model, c2w):
+            return 0, 0, w, h
+        if not front.any():
+            return None
+        f, b = cam[front], cam[~front]
+        s = (NEAR_M - b[None, :, 2]) / (f[:, None, 2] - b[None, :, 2])
+        crossing = b[None, :, :] + s[..., None] * (f[:, None, :] - b[None, :, :])
+        cam = np.vstack([f, crossing.reshape(-1, 3)])
+    u = fx * cam[:, 0] / cam[:, 2] + cx
+    v = fy * cam[:, 1] / cam[:, 2] + cy
+    x0 = max(0, int(math.ceil(u.min())) - BOX_MARGIN_PX)
+    x1 = min(w, int(math.floor(u.max())) + BOX_MARGIN_PX + 1)
+    y0 = max(0, int(math.ceil(v.min())) - BOX_MARGIN_PX)
+    y1 = min(h, int(math.floor(v.max())) + BOX_MARGIN_PX + 1)
+    if x1 <= x0 or y1 <= y0:
+        return None
+    return x0, y0, x1, y1
+
+
+def _close(lo: np.ndarray, hi: np.ndarray, model: CameraModel, c2w: np.ndarray) -> np.ndarray:
+    """Whether boxes [lo, hi] (..., 3) come within reach of a pixel ray's first ``NEAR_M`` of depth
+    (``NEAR_M`` × the length of the frustum's corner ray of unit depth)."""
+    fx, fy, cx, cy = model.intrinsics()
+    ax = max(cx, model.width - 1 - cx) / fx
+    ay = max(cy, model.height - 1 - cy) / fy
+    reach = NEAR_M * math.sqrt(1.0 + ax * ax + ay * ay)
+    origin = c2w[:3, 3]
+    gap = np.maximum(0.0, np.maximum(lo - origin, origin - hi))
+    return np.sqrt(np.sum(gap * gap, axis=-1)) <= reach + 1e-3
+
+
+def projected_boxes(world: World, model: CameraModel, c2w: np.ndarray,
+                    indices: list[int]) -> list[tuple[int, int, int, int] | None]:
+    """:func:`projected_box` of the meshes of the objects ``indices``, all projected at once."""
+    vertices = world.object_vertices()
+    key = ("object-vertex-table", tuple(indices))  # a detector asks for the same objects every time
+    if key not in world.derived:
+        sizes = [len(vertices[i]) for i in indices]
+        world.derived[key] = (np.vstack([vertices[i] for i in indices]), np.cumsum([0] + sizes[:-1]),
+                              np.array([vertices[i].min(axis=0) for i in indices]),
+                              np.array([vertices[i].max(axis=0) for i in indices]))
+    table, starts, lo, hi = world.derived[key]
+    cam = (table - c2w[:3, 3]) @ c2w[:3, :3]
+    z = cam[:, 2]
+    front = np.logical_and.reduceat(z >= NEAR_M, starts)
+    # Wholly closer than NEAR_M to the image plane or behind it: seen only by rays very close to the camera.
+    hidden = np.logical_and.reduceat(z < NEAR_M, starts) & ~_close(lo, hi, model, c2w)
+    fx, fy, cx, cy = model.intrinsics()
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = fx * cam[:, 0] / z + cx
+        v = fy * cam[:, 1] / z + cy
+    x0 = np.ceil(np.minimum.reduceat(u, starts)) - BOX_MARGIN_PX
+    x1 = np.floor(np.maximum.reduceat(u, starts)) + BOX_MARGIN_PX + 1
+    y0 = np.ceil(np.minimum.reduceat(v, starts)) - BOX_MARGIN_PX
+    y1 = np.floor(np.maximum.reduceat(v, starts)) + BOX_MARGIN_PX + 1
+    w, h = model.width, model.height
+    out: list[tuple[int, int, int, int] | None] = []
+    for k, i in enumerate(indices):
+        if not front[k]:
+            out.append(None if hidden[k] else projected_box(vertices[i], model, c2w))
+            continue
+        bx0, by0 = max(0, int(x0[k])), max(0, int(y0[k]))
+        bx1, by1 = min(w, int(x1[k])), min(h, int(y1[k]))
+        out.append((bx0, by0, bx1, by1) if bx1 > bx0 and by1 > by0 else None)
+    return out
+
+
+_DIRECTIONS: dict[tuple[CameraModel, bytes], tuple[np.ndarray, np.ndarray]] = {}
+
+
+class _FrameRender:
+    """Everything one camera frame is computed from, and the parts computed so far.
+
+    A frame's rays are cast on first need: all of them for the full arrays, or only those around
+    some objects for :meth:`instances`. Both take the same float32 rays from one rotation of the
+    whole frame's ray templates and apply the same per-ray arithmetic, and ray casting is per ray,
+    so a pixel reads the same wherever it was computed.
     """
 
-    _shading: tuple[_Shading, slice, tuple[int, int, int]] | None = None
-    _rgb: np.ndarray | None = None
+    def __init__(self, world: World, model: CameraModel, c2w: np.ndarray, noise: np.ndarray | None) -> None:
+        self.world, self.model, self.c2w, self.noise = world, model, c2w, noise
+        self._cast: dict[str, np.ndarray] | None = None
+        self._region: np.ndarray | None = None
+        self._normal: np.ndarray | None = None
+        self._lit: np.ndarray | None = None
 
-    @property  # type: ignore[override]
+    @property
+    def cast_done(self) -> bool:
+        return self._cast is not None
+
+    def _directions(self) -> tuple[np.ndarray, np.ndarray]:
+        """World directions of every pixel's ray, (H·W, 3) float64 and float32 (cached per rotation:
+        along a straight leg of a path every observation shares its cameras' rotations)."""
+        rot = self.c2w[:3, :3]
+        key = (self.model, rot.tobytes())
+        found = _DIRECTIONS.get(key)
+        if found is None:
+            d_cam, _ = _pixel_rays(self.model)
+            dirs = np.matmul(d_cam, rot.T).reshape(-1, 3)
+            found = _DIRECTIONS[key] = (dirs, dirs.astype(np.float32))
+            for a in found:
+                a.flags.writeable = False
+            while len(_DIRECTIONS) > 12:
+                del _DIRECTIONS[next(iter(_DIRECTIONS))]
+        return found
+
+    def _rays(self, pixels: slice | np.ndarray) -> np.ndarray:
+        """Float32 rays (origin, direction) of the flat pixel indices ``pixels``, (N, 6)."""
+        dirs32 = self._directions()[1][pixels]
+        rays = np.empty((len(dirs32), 6), dtype=np.float32)
+        rays[:, :3] = self.c2w[:3, 3]
+        rays[:, 3:] = dirs32
+        return rays
+
+    def _hit(self, rays: np.ndarray) -> dict[str, np.ndarray]:
+        hit = self.world.cast_rays("camera", rays)
+        depth = hit["t"]
+        far = depth > self.model.max_depth_m
+        depth[far] = np.inf
+        kind = hit["kind"]
+        kind[far] = KIND_NONE
+        obj = hit["object"]
+        obj[kind != KIND_OBJECT] = -1
+        hit["far"] = far
+        return hit
+
+    def _noisy(self, depth: np.ndarray, noise: np.ndarray | None) -> np.ndarray:
+        if noise is not None:
+            depth = depth + noise * np.isfinite(depth)
+        return depth.astype(np.float32)
+
+    def full(self) -> dict[str, np.ndarray]:
+        if self._cast is None:
+            rays = self._rays(slice(None))
+            hit = self._hit(rays)
+            hit["dirs"], hit["rays"] = self._directions()[0], rays
+            self._cast = hit
+        return self._cast
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.model.height, self.model.width
+
+    # -- the frame's arrays ----------------------------------------------------------------------
+    def depth(self) -> np.ndarray:
+        noise = None if self.noise is None else self.noise.reshape(-1)
+        return self._noisy(self.full()["t"], noise).reshape(self.shape)
+
+    def instance_ids(self) -> np.ndarray:
+        return self.full()["object"].reshape(self.shape)
+
+    def instance_labels(self) -> dict[int, str]:
+        return {int(i): self.world.objects[int(i)].cls for i in _present(self.full()["object"])}
+
+    def _surfaces(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Camera-facing normals, room ids and the lit mask of the full frame."""
+        hit = self.full()
+        if self._region is None:
+            depth, far, dirs = hit["t"], hit["far"], hit["dirs"]
+            lit = ~far
+            lit &= np.isfinite(depth)
+            _, lengths = _pixel_rays(self.model)
+            unit = dirs / lengths.reshape(-1, 1)
+            normal = hit["normal"].astype(np.float64)
+            # Normals facing away from the camera are flipped.
+            normal[_dot3(normal, unit) > 0] *= -1
+            # The surface's room: step off the surface along its normal before looking it up.
+            depth0 = np.where(lit, depth, 0.0)
+            ox, oy = self.c2w[0, 3], self.c2w[1, 3]
+            region = self.world.region_at_xy((dirs[:, 0] * depth0 + ox) + normal[:, 0] * 0.06,
+                                             (dirs[:, 1] * depth0 + oy) + normal[:, 1] * 0.06).astype(np.int32)
+            region[~lit] = -1
+            self._region, self._normal, self._lit = region, normal, lit
+        return self._normal, self._region, self._lit
+
+    def region_ids(self) -> np.ndarray:
+        return self._surfaces()[1].reshape(self.shape)
+
+    def region_types(self) -> dict[int, str]:
+        return {int(i): self.world.region_types[int(i)] for i in _present(self._surfaces()[1])}
+
     def rgb(self) -> np.ndarray:
-        if self._rgb is None and self._shading is not None:
-            shading, block, shape = self._shading
-            self._rgb = shading.rgb()[block].reshape(shape)
-            self._shading = None
-        return self._rgb
+        normal, region, lit = self._surfaces()
+        hit = self.full()
+        shading = _Shading(self.world, hit["rays"], hit["kind"], region, hit["object"], normal, hit["t"], lit)
+        return shading.rgb().reshape(self.shape + (3,))
 
-    @rgb.setter
-    def rgb(self, value: np.ndarray | None) -> None:
-        self._rgb = value
+    # -- the partial render ------------------------------------------------------------------------
+    def instances(self, accept: Callable[[str], bool]) -> list[InstancePixels]:
+        """:meth:`CameraFrame.visible_instances` by casting only the rays in the projected boxes of the
+        objects whose class passes ``accept``."""
+        world = self.world
+        by_class = world.derived.get(("objects-by-class",))
+        if by_class is None:
+            by_class = world.derived[("objects-by-class",)] = {}
+            for o in world.objects:
+                by_class.setdefault(o.cls, []).append(o.index)
+        indices = sorted(i for cls, members in by_class.items() if accept(cls) for i in members)
+        if not indices:
+            return []
+        found = projected_boxes(world, self.model, self.c2w, indices)
+        boxes = [(i, world.objects[i].cls, box) for i, box in zip(indices, found) if box is not None]
+        if not boxes:
+            return []
+        h, w = self.shape
+        wanted = np.zeros((h, w), dtype=bool)
+        for _, _, (x0, y0, x1, y1) in boxes:
+            wanted[y0:y1, x0:x1] = True
+        pick = np.flatnonzero(wanted)
+        hit = self._hit(self._rays(pick))
+        noise = None if self.noise is None else self.noise.reshape(-1)[pick]
+        ids = np.full((h, w), -1, dtype=np.int32)
+        depth = np.full((h, w), np.inf, dtype=np.float32)
+        ids.reshape(-1)[pick] = hit["object"]
+        depth.reshape(-1)[pick] = self._noisy(hit["t"], noise)
+        out = []
+        for index, cls, (x0, y0, x1, y1) in boxes:  # ascending ids
+            sub = ids[y0:y1, x0:x1]
+            if (sub == index).any():
+                out.append(InstancePixels(index, cls, (x0, y0, x1, y1), sub, depth[y0:y1, x0:x1]))
+        return out
+
+
+class _Lazy:
+    """A :class:`CameraFrame` field of :class:`SimCameraFrame`: computed by the frame's renderer when
+    first read, unless a value was assigned."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name, self.key = name, "_" + name
+
+    def __get__(self, frame, owner=None):
+        if frame is None:
+            return self
+        d = frame.__dict__
+        value = d.get(self.key)
+        if value is None and d.get("_render") is not None:
+            value = d[self.key] = getattr(d["_render"], self.name)()
+        return value
+
+    def __set__(self, frame, value) -> None:
+        frame.__dict__[self.key] = value
+
+
+class SimCameraFrame(CameraFrame):
+    """A simulated :class:`CameraFrame` whose arrays are rendered when first read.
+
+    The frame's rays are cast when depth, instance ids or region ids are first read (region ids
+    and RGB then add their own per-pixel work on first read; only image consumers read RGB). Until
+    then, :meth:`visible_instances` casts only the rays around the requested objects (the simulated
+    detector's per-observation query). Every value is exactly what an eager render gives; reading,
+    copying, pickling or comparing a frame sees the full arrays.
+    """
+
+    depth = _Lazy()
+    instance_ids = _Lazy()
+    instance_labels = _Lazy()
+    region_ids = _Lazy()
+    region_types = _Lazy()
+    rgb = _Lazy()
+
+    _LAZY = ("depth", "instance_ids", "instance_labels", "region_ids", "region_types", "rgb")
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        render = self.__dict__.get("_render")
+        if render is not None and self.__dict__.get("_depth") is None:
+            return render.shape
+        return super().shape
+
+    def visible_instances(self, accept: Callable[[str], bool]) -> list[InstancePixels]:
+        d = self.__dict__
+        render = d.get("_render")
+        untouched = all(d.get(k) is None for k in ("_depth", "_instance_ids", "_instance_labels"))
+        if PARTIAL_RENDERS and render is not None and untouched and not render.cast_done:
+            return render.instances(accept)
+        return super().visible_instances(accept)
 
     def __getstate__(self) -> dict:
+        for name in self._LAZY:
+            getattr(self, name)
         state = dict(self.__dict__)
-        state["_rgb"] = self.rgb
-        state.pop("_shading", None)
+        state.pop("_render", None)
         return state
 
 
@@ -176,79 +462,23 @@ def render_camera(world: World, pose: Pose, model: CameraModel, rng: np.random.G
 
 def render_cameras(world: World, pose: Pose, models: list[CameraModel], rng: np.random.Generator | None = None,
                    depth_noise_m: float = 0.0) -> list[CameraFrame]:
-    """Frames of several cameras at one pose, their rays cast together in one call.
+    """Frames of several cameras at one pose (lazy :class:`SimCameraFrame` s).
 
     Each pixel's ray is the camera's cached per-pixel template rotated into the world (unnormalised,
-    so the ray parameter t is the optical-axis depth). Depth noise is drawn camera by camera, in the
-    order of ``models``; RGB is shaded lazily (:class:`SimCameraFrame`).
+    so the ray parameter t is the optical-axis depth). Depth noise is drawn now, camera by camera in
+    the order of ``models``, so that the random stream does not depend on what is read later.
     """
-    if not models:
-        return []
-    c2ws = [m.camera_to_world(pose) for m in models]
-    sizes = [m.width * m.height for m in models]
-    n = sum(sizes)
-    blocks = []
-    k = 0
-    for size in sizes:
-        blocks.append(slice(k, k + size))
-        k += size
-    dirs = np.empty((n, 3))
-    unit = np.empty((n, 3))
-    rays = np.empty((n, 6), dtype=np.float32)
-    max_depth = np.empty(n)
-    for m, c2w, block in zip(models, c2ws, blocks):
-        d_cam, lengths = _pixel_rays(m)
-        d = np.matmul(d_cam, c2w[:3, :3].T, out=dirs[block].reshape(d_cam.shape))
-        np.divide(d, lengths, out=unit[block].reshape(d_cam.shape))
-        rays[block, :3] = c2w[:3, 3]
-        max_depth[block] = m.max_depth_m
-    rays[:, 3:] = dirs
-    hit = world.cast_rays("camera", rays)
-    depth = hit["t"]
-    far = depth > max_depth
-    depth[far] = np.inf
-    lit = ~far
-    lit &= np.isfinite(depth)
-    kind = hit["kind"]
-    kind[far] = KIND_NONE
-    obj = hit["object"]
-    obj[kind != KIND_OBJECT] = -1
-
-    depth0 = np.where(lit, depth, 0.0)
-    normal = hit["normal"].astype(np.float64)
-    # Normals facing away from the camera are flipped.
-    normal[_dot3(normal, unit) > 0] *= -1
-    # The surface's room: step off the surface along its normal before looking it up.
-    region = np.empty(n, dtype=np.int32)
-    for c2w, block in zip(c2ws, blocks):
-        ox, oy = c2w[0, 3], c2w[1, 3]
-        region[block] = world.region_at_xy((dirs[block, 0] * depth0[block] + ox) + normal[block, 0] * 0.06,
-                                           (dirs[block, 1] * depth0[block] + oy) + normal[block, 1] * 0.06)
-    region[~lit] = -1
-    shading = _Shading(world, rays, kind, region, obj, normal, depth, lit)
-
     frames = []
-    for m, c2w, block in zip(models, c2ws, blocks):
-        shape = (m.height, m.width)
-        d = depth[block].reshape(shape)
+    for m in models:
+        c2w = m.camera_to_world(pose)
+        noise = None
         if rng is not None and depth_noise_m > 0:
-            d = d + rng.normal(0.0, depth_noise_m, shape) * np.isfinite(d)
-        ids, reg = obj[block].reshape(shape), region[block].reshape(shape)
-        frame = SimCameraFrame(
-            name=m.name,
-            rgb=None,
-            depth=d.astype(np.float32),
-            intrinsics=m.intrinsics(),
-            camera_to_world=c2w,
-            instance_ids=ids,
-            instance_labels={int(i): world.objects[int(i)].cls for i in _present(ids)},
-            region_ids=reg,
-            region_types={int(i): world.region_types[int(i)] for i in _present(reg)},
-        )
-        frame._shading = (shading, block, shape + (3,))
+            noise = rng.normal(0.0, depth_noise_m, (m.height, m.width))
+        frame = SimCameraFrame(name=m.name, rgb=None, depth=None, intrinsics=m.intrinsics(), camera_to_world=c2w)
+        frame._render = _FrameRender(world, m, c2w, noise)
         frames.append(frame)
     return frames
 
 
 __all__ = ["LidarModel", "CameraModel", "SimCameraFrame", "scan_lidar", "render_camera", "render_cameras",
-           "KIND_GLASS"]
+           "projected_box", "KIND_GLASS"]

@@ -466,11 +466,7 @@ class World:
         if ceil:
             parts.append((KIND_CEILING, -1, *merged(ceil)))
         for o in self.objects:
-            if o.shape == "cylinder":
-                v, t = cylinder_mesh(o.x, o.y, o.size[0] / 2, o.z0, o.z1)
-            else:
-                v, t = box_mesh(o.x, o.y, o.yaw, o.size[0], o.size[1], o.z0, o.z1)
-            parts.append((KIND_OBJECT, o.index, v, t))
+            parts.append((KIND_OBJECT, o.index, *_object_mesh(o)))
 
         def build(include_glass: bool, only_glass: bool = False):
             scene = o3d.t.geometry.RaycastingScene()
@@ -523,6 +519,13 @@ class World:
         return {"t": t, "kind": rc["kind"][gid], "object": rc["object"][gid],
                 "normal": ans["primitive_normals"].numpy()}
 
+    def object_vertices(self) -> list[np.ndarray]:
+        """Vertices (N, 3) of each object's (convex) ray-casting mesh, by object index (cached)."""
+        key = ("object-vertices",)
+        if key not in self.derived:
+            self.derived[key] = [np.asarray(_object_mesh(o)[0], dtype=float) for o in self.objects]
+        return self.derived[key]
+
     def has_glass(self) -> bool:
         return any(p.glass for p in self.wall_pieces)
 
@@ -552,6 +555,13 @@ class World:
         floor = np.array([ROOM_PRIORS[r.type].floor for r in self.rooms] + [(110, 110, 110)], dtype=float)
         wall = np.array([ROOM_PRIORS[r.type].wall for r in self.rooms] + [(200, 200, 200)], dtype=float)
         return floor, wall
+
+
+def _object_mesh(o: PlacedObject) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices and triangles of an object's ray-casting mesh (a box or a cylinder: convex)."""
+    if o.shape == "cylinder":
+        return cylinder_mesh(o.x, o.y, o.size[0] / 2, o.z0, o.z1)
+    return box_mesh(o.x, o.y, o.yaw, o.size[0], o.size[1], o.z0, o.z1)
 
 
 _WORLD_CACHE: "OrderedDict[tuple, World]" = OrderedDict()
