@@ -37,12 +37,16 @@ def run_one(args: tuple[str, str, int, str]) -> dict:
     task, method, seed, out = args
     os.environ.setdefault("CI", "1")  # no progress bars from workers
     from hydra import compose, initialize_config_module
+    from hydra.core.global_hydra import GlobalHydra
 
     from cogexplore.core.app import run_from_config
 
-    with initialize_config_module(config_module="cogexplore.conf", version_base="1.3"):
-        cfg = compose(config_name="config", overrides=[f"task={task}", f"selector={method}", f"seed={seed}",
-                                                       "output.topdown_png=false", "output.save_prompts=false"])
+    # Initialised once per worker, as Hydra's launchers do (they ship the config loader to the
+    # worker and compose each job there).
+    if not GlobalHydra.instance().is_initialized():
+        initialize_config_module(config_module="cogexplore.conf", version_base="1.3")
+    cfg = compose(config_name="config", overrides=[f"task={task}", f"selector={method}", f"seed={seed}",
+                                                   "output.topdown_png=false", "output.save_prompts=false"])
     run_dir = Path(out) / f"{task}_{method}_{seed}"
     return run_from_config(cfg, run_dir, store_dir=Path(out))
 

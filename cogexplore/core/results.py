@@ -26,19 +26,23 @@ def _default(obj: Any) -> Any:
     raise TypeError(f"cannot serialise {type(obj).__name__}")
 
 
-def _finite(obj: Any) -> Any:
-    """JSON has no inf/nan: write them as null."""
+def _plain(obj: Any) -> Any:
+    """``obj`` as JSON-ready Python values in one pass: numpy arrays and scalars as lists and
+    numbers, enums as their values, inf/nan as None (JSON has neither), dict keys as JSON writes
+    them (so ``sort_keys`` orders them as strings)."""
     if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
+        return float(obj) if math.isfinite(obj) else None
+    if obj is None or isinstance(obj, (str, int)):
+        return obj
     if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
+        return {k if isinstance(k, str) else json.dumps(k): _plain(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_finite(v) for v in obj]
-    return obj
+        return [_plain(v) for v in obj]
+    return _plain(_default(obj))
 
 
 def dumps(obj: Any, **kw: Any) -> str:
-    return json.dumps(_finite(json.loads(json.dumps(obj, default=_default))), **kw)
+    return json.dumps(_plain(obj), **kw)
 
 
 def write_json_atomic(path: Path, obj: Any) -> None:

@@ -215,13 +215,18 @@ class Candidate:
     path_length: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["kind"] = self.kind.value
-        d["xyz"] = [round(float(v), 3) for v in self.xyz]
-        d["distance"] = round(float(self.distance), 3)
-        if self.path_length is not None:
-            d["path_length"] = round(float(self.path_length), 3)
-        return d
+        # Written out field by field: dataclasses.asdict's deep copy was a visible share of the
+        # per-decision record cost.
+        return {
+            "number": self.number,
+            "kind": self.kind.value,
+            "xyz": [round(float(v), 3) for v in self.xyz],
+            "label": self.label,
+            "confidence": self.confidence,
+            "new": self.new,
+            "distance": round(float(self.distance), 3),
+            "path_length": None if self.path_length is None else round(float(self.path_length), 3),
+        }
 
 
 @dataclass
