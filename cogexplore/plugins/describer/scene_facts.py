@@ -104,8 +104,7 @@ def scene_facts(
         frame = observation.cameras[name]
         if frame.instance_ids is not None and frame.instance_labels:
             ids = frame.instance_ids
-            uniq, counts = np.unique(ids[ids >= 0], return_counts=True)
-            for iid, count in zip(uniq.tolist(), counts.tolist()):
+            for iid, count in _id_counts(ids):
                 label = frame.instance_labels.get(iid)
                 if label is None or count < min_pixels:
                     continue
@@ -122,9 +121,7 @@ def scene_facts(
                 obj.nearest_m = min(obj.nearest_m, near)
                 obj.camera_pixels[name] = obj.camera_pixels.get(name, 0) + count
         if frame.region_ids is not None and frame.region_types:
-            rids = frame.region_ids
-            uniq, counts = np.unique(rids[rids >= 0], return_counts=True)
-            for rid, count in zip(uniq.tolist(), counts.tolist()):
+            for rid, count in _id_counts(frame.region_ids):
                 rtype = frame.region_types.get(rid)
                 if rtype:
                     region_px[rtype] = region_px.get(rtype, 0) + count
@@ -134,6 +131,13 @@ def scene_facts(
         shares = sorted(((t, n / total) for t, n in region_px.items()), key=lambda x: (-x[1], x[0]))
         facts.regions = [(t, s) for t, s in shares if s >= min_region_share] or shares[:1]
     return facts
+
+
+def _id_counts(ids: np.ndarray) -> list[tuple[int, int]]:
+    """(id, pixel count) of each non-negative id in ``ids``, ascending (negative ids: none)."""
+    counts = np.bincount(ids[ids >= 0].ravel())
+    present = np.flatnonzero(counts)
+    return list(zip(present.tolist(), counts[present].tolist()))
 
 
 def _openings(observation: Observation, min_share: float) -> list[tuple[str, str]]:
@@ -152,10 +156,9 @@ def _openings(observation: Observation, min_share: float) -> list[tuple[str, str
     here = int(np.bincount(near_all).argmax())
     out = []
     for f in frames:
-        rids = f.region_ids[f.region_ids >= 0]
-        uniq, counts = np.unique(rids, return_counts=True)
-        total = int(counts.sum())
-        for rid, count in zip(uniq.tolist(), counts.tolist()):
+        present = _id_counts(f.region_ids)
+        total = sum(count for _, count in present)
+        for rid, count in present:
             rtype = f.region_types.get(rid)
             if rid != here and rtype and count >= min_share * total:
                 out.append((rtype, f.name))

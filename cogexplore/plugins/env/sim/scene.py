@@ -349,27 +349,39 @@ def builtin_scene_names() -> list[str]:
     return sorted(p.stem for p in BUILTIN_SCENE_DIR.glob("*.yaml"))
 
 
-def _yaml_loader():
-    """A safe YAML loader where only true/false are booleans (``on: wall`` must stay a string)."""
+_LOADERS: dict[bool, type] = {}
+
+
+def _yaml_loader(fast: bool = False):
+    """A safe YAML loader where only true/false are booleans (``on: wall`` must stay a string);
+    ``fast``: the same loader on libyaml's parser, when PyYAML has it (cached)."""
     import re
 
     import yaml
 
-    class Loader(yaml.SafeLoader):
-        pass
+    fast = fast and getattr(yaml, "__with_libyaml__", False)
+    if fast not in _LOADERS:
+        class Loader(yaml.CSafeLoader if fast else yaml.SafeLoader):
+            pass
 
-    Loader.yaml_implicit_resolvers = {
-        k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
-        for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
-    }
-    Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
-                                 list("tTfF"))
-    return Loader
+        Loader.yaml_implicit_resolvers = {
+            k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
+            for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
+        }
+        Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+                                     list("tTfF"))
+        _LOADERS[fast] = Loader
+    return _LOADERS[fast]
 
 
 def load_yaml(text: str):
     import yaml
 
+    try:
+        return yaml.load(text, Loader=_yaml_loader(fast=True))
+    except yaml.YAMLError:
+        pass
+    # Invalid: raise the pure-Python parser's error (its messages name the line and column).
     return yaml.load(text, Loader=_yaml_loader())
 
 

@@ -78,13 +78,12 @@ class CameraModel:
     def camera_to_world(self, pose: Pose) -> np.ndarray:
         yaw = pose.yaw + math.radians(self.yaw_offset_deg)
         pitch = math.radians(self.pitch_deg)
-        fwd = np.array([math.cos(pitch) * math.cos(yaw), math.cos(pitch) * math.sin(yaw), math.sin(pitch)])
-        right = np.array([math.sin(yaw), -math.cos(yaw), 0.0])
-        down = np.cross(fwd, right)
-        t = np.eye(4)
-        t[:3, 0], t[:3, 1], t[:3, 2] = right, down, fwd
-        t[:3, 3] = [pose.x, pose.y, pose.z + self.height_m]
-        return t
+        f0, f1, f2 = math.cos(pitch) * math.cos(yaw), math.cos(pitch) * math.sin(yaw), math.sin(pitch)
+        r0, r1, r2 = math.sin(yaw), -math.cos(yaw), 0.0
+        # down = fwd × right, each component rounded as np.cross rounds it (a·b - c·d in float64)
+        d0, d1, d2 = f1 * r2 - f2 * r1, f2 * r0 - f0 * r2, f0 * r1 - f1 * r0
+        return np.array([[r0, d0, f0, float(pose.x)], [r1, d1, f1, float(pose.y)],
+                         [r2, d2, f2, float(pose.z + self.height_m)], [0.0, 0.0, 0.0, 1.0]])
 
 
 _PIXEL_RAYS: dict[CameraModel, tuple[np.ndarray, np.ndarray]] = {}
@@ -98,6 +97,19 @@ def _pixel_rays(model: CameraModel) -> tuple[np.ndarray, np.ndarray]:
         d_cam = np.stack([(u - cx) / fx, (v - cy) / fy, np.ones_like(u, dtype=float)], -1)
         _PIXEL_RAYS[model] = (d_cam, np.linalg.norm(d_cam, axis=-1, keepdims=True))
     return _PIXEL_RAYS[model]
+
+
+_PIXEL_XY: dict[CameraModel, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _pixel_xy(model: CameraModel) -> tuple[np.ndarray, np.ndarray]:
+    """The x and y components (H·W,) of :func:`_pixel_rays` (z is 1), flat and contiguous (cached)."""
+    found = _PIXEL_XY.get(model)
+    if found is None:
+        d_cam = _pixel_rays(model)[0].reshape(-1, 3)
+        assert (d_cam[:, 2] == 1.0).all()
+        found = _PIXEL_XY[model] = (np.ascontiguousarray(d_cam[:, 0]), np.ascontiguousarray(d_cam[:, 1]))
+    return found
 
 
 def _present(ids: np.ndarray) -> np.ndarray:
@@ -203,9 +215,9 @@ def _close(lo: np.ndarray, hi: np.ndarray, model: CameraModel, c2w: np.ndarray) 
 def projected_boxes(world: World, model: CameraModel, c2w: np.ndarray,
                     indices: list[int]) -> list[tuple[int, int, int, int] | None]:
     """:func:`projected_box` of the meshes of the objects ``indices``, all projected at once."""
-    vertices = world.object_vertices()
     key = ("object-vertex-table", tuple(indices))  # a detector asks for the same objects every time
     if key not in world.derived:
+        vertices = world.object_vertices()
         sizes = [len(vertices[i]) for i in indices]
         world.derived[key] = (np.vstack([vertices[i] for i in indices]), np.cumsum([0] + sizes[:-1]),
                               np.array([vertices[i].min(axis=0) for i in indices]),
@@ -214,25 +226,33 @@ def projected_boxes(world: World, model: CameraModel, c2w: np.ndarray,
     cam = (table - c2w[:3, 3]) @ c2w[:3, :3]
     z = cam[:, 2]
     front = np.logical_and.reduceat(z >= NEAR_M, starts)
-    # Wholly closer than NEAR_M to the image plane or behind it: seen only by rays very close to the camera.
-    hidden = np.logical_and.reduceat(z < NEAR_M, starts) & ~_close(lo, hi, model, c2w)
     fx, fy, cx, cy = model.intrinsics()
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = fx * cam[:, 0] / z + cx
-        v = fy * cam[:, 1] / z + cy
-    x0 = np.ceil(np.minimum.reduceat(u, starts)) - BOX_MARGIN_PX
-    x1 = np.floor(np.maximum.reduceat(u, starts)) + BOX_MARGIN_PX + 1
-    y0 = np.ceil(np.minimum.reduceat(v, starts)) - BOX_MARGIN_PX
-    y1 = np.floor(np.maximum.reduceat(v, starts)) + BOX_MARGIN_PX + 1
     w, h = model.width, model.height
-    out: list[tuple[int, int, int, int] | None] = []
-    for k, i in enumerate(indices):
-        if not front[k]:
-            out.append(None if hidden[k] else projected_box(vertices[i], model, c2w))
-            continue
-        bx0, by0 = max(0, int(x0[k])), max(0, int(y0[k]))
-        bx1, by1 = min(w, int(x1[k])), min(h, int(y1[k]))
-        out.append((bx0, by0, bx1, by1) if bx1 > bx0 and by1 > by0 else None)
+    out: list[tuple[int, int, int, int] | None] = [None] * len(indices)
+    if front.any():
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = fx * cam[:, 0] / z + cx
+            v = fy * cam[:, 1] / z + cy
+        f = np.flatnonzero(front)
+        # The box's float bounds are whole numbers (and finite for objects wholly in front).
+        x0 = np.maximum(np.ceil(np.minimum.reduceat(u, starts)[f]) - BOX_MARGIN_PX, 0).astype(np.int64)
+        x1 = np.minimum(np.floor(np.maximum.reduceat(u, starts)[f]) + BOX_MARGIN_PX + 1, w).astype(np.int64)
+        y0 = np.maximum(np.ceil(np.minimum.reduceat(v, starts)[f]) - BOX_MARGIN_PX, 0).astype(np.int64)
+        y1 = np.minimum(np.floor(np.maximum.reduceat(v, starts)[f]) + BOX_MARGIN_PX + 1, h).astype(np.int64)
+        for k, bx0, by0, bx1, by1 in zip(f.tolist(), x0.tolist(), y0.tolist(), x1.tolist(), y1.tolist()):
+            if bx1 > bx0 and by1 > by0:
+                out[k] = (bx0, by0, bx1, by1)
+    if not front.all():
+        rest = np.flatnonzero(~front)
+        # Wholly closer than NEAR_M to the image plane or behind it: seen only by rays very close to the camera.
+        behind = np.logical_and.reduceat(z < NEAR_M, starts)[rest]
+        hidden = np.zeros(len(rest), dtype=bool)
+        if behind.any():
+            hidden[behind] = ~_close(lo[rest[behind]], hi[rest[behind]], model, c2w)
+        vertices = world.object_vertices()
+        for k, skip in zip(rest.tolist(), hidden.tolist()):
+            if not skip:
+                out[k] = projected_box(vertices[indices[k]], model, c2w)
     return out
 
 
@@ -254,33 +274,61 @@ class _FrameRender:
         self._region: np.ndarray | None = None
         self._normal: np.ndarray | None = None
         self._lit: np.ndarray | None = None
+        self._dirs: tuple[np.ndarray, np.ndarray] | None = None
 
     @property
     def cast_done(self) -> bool:
         return self._cast is not None
 
-    def _directions(self) -> tuple[np.ndarray, np.ndarray]:
+    def _directions(self, cache: bool = True) -> tuple[np.ndarray, np.ndarray] | None:
         """World directions of every pixel's ray, (H·W, 3) float64 and float32 (cached per rotation:
-        along a straight leg of a path every observation shares its cameras' rotations)."""
-        rot = self.c2w[:3, :3]
-        key = (self.model, rot.tobytes())
+        along a straight leg of a path every observation shares its cameras' rotations). With
+        ``cache`` False, only a cached value is returned (None when there is none)."""
+        found = self._dirs
+        if found is not None:
+            return found
+        key = (self.model, self.c2w[:3, :3].tobytes())
         found = _DIRECTIONS.get(key)
         if found is None:
-            d_cam, _ = _pixel_rays(self.model)
-            dirs = np.matmul(d_cam, rot.T).reshape(-1, 3)
+            if not cache:
+                return None
+            dirs = self._rotate()
             found = _DIRECTIONS[key] = (dirs, dirs.astype(np.float32))
             for a in found:
                 a.flags.writeable = False
             while len(_DIRECTIONS) > 12:
                 del _DIRECTIONS[next(iter(_DIRECTIONS))]
+        self._dirs = found
         return found
 
-    def _rays(self, pixels: slice | np.ndarray) -> np.ndarray:
-        """Float32 rays (origin, direction) of the flat pixel indices ``pixels``, (N, 6)."""
-        dirs32 = self._directions()[1][pixels]
-        rays = np.empty((len(dirs32), 6), dtype=np.float32)
+    def _rotate(self, pixels: np.ndarray | None = None) -> np.ndarray:
+        """World directions (N, 3) float64 of the flat pixel indices ``pixels`` (None: all): each
+        pixel's camera-frame ray (x, y, 1) times the rotation, summed per pixel as
+        ``(x·r0 + y·r1) + r2``: the values of the matrix product ``d_cam @ rot.T`` (the simulator
+        used it before; test_sim_fast_equivalence checks), but computed pixel by pixel, so that a
+        subset of pixels reads exactly what the whole frame does without rotating the whole frame."""
+        x, y = _pixel_xy(self.model)
+        if pixels is not None:
+            x, y = x[pixels], y[pixels]
+        rot = self.c2w[:3, :3]
+        out = np.empty((3, len(x)))
+        for j in range(3):
+            row = out[j]
+            np.multiply(x, rot[j, 0], out=row)
+            row += y * rot[j, 1]
+            row += rot[j, 2]
+        return out.T
+
+    def _rays(self, pixels: np.ndarray | None = None) -> np.ndarray:
+        """Float32 rays (origin, direction) of the flat pixel indices ``pixels`` (None: all), (N, 6)."""
+        rays = np.empty((self.model.width * self.model.height if pixels is None else len(pixels), 6),
+                        dtype=np.float32)
         rays[:, :3] = self.c2w[:3, 3]
-        rays[:, 3:] = dirs32
+        if pixels is None:
+            rays[:, 3:] = self._directions()[1]
+        else:
+            found = self._directions(cache=False)
+            rays[:, 3:] = self._rotate(pixels) if found is None else np.take(found[1], pixels, axis=0)
         return rays
 
     def _hit(self, rays: np.ndarray) -> dict[str, np.ndarray]:
@@ -302,7 +350,7 @@ class _FrameRender:
 
     def full(self) -> dict[str, np.ndarray]:
         if self._cast is None:
-            rays = self._rays(slice(None))
+            rays = self._rays()
             hit = self._hit(rays)
             hit["dirs"], hit["rays"] = self._directions()[0], rays
             self._cast = hit
@@ -331,10 +379,14 @@ class _FrameRender:
             lit = ~far
             lit &= np.isfinite(depth)
             _, lengths = _pixel_rays(self.model)
-            unit = dirs / lengths.reshape(-1, 1)
             normal = hit["normal"].astype(np.float64)
-            # Normals facing away from the camera are flipped.
-            normal[_dot3(normal, unit) > 0] *= -1
+            # Normals facing away from the camera are flipped: the sign of normal · (dirs / length),
+            # summed as _dot3 sums it, one component at a time (dirs is stored by component).
+            dirs_t, length = dirs.T, lengths.reshape(-1)
+            facing = normal[:, 0] * (dirs_t[0] / length)
+            facing += normal[:, 1] * (dirs_t[1] / length)
+            facing += normal[:, 2] * (dirs_t[2] / length)
+            normal[facing > 0] *= -1
             # The surface's room: step off the surface along its normal before looking it up.
             depth0 = np.where(lit, depth, 0.0)
             ox, oy = self.c2w[0, 3], self.c2w[1, 3]
@@ -366,7 +418,11 @@ class _FrameRender:
             by_class = world.derived[("objects-by-class",)] = {}
             for o in world.objects:
                 by_class.setdefault(o.cls, []).append(o.index)
-        indices = sorted(i for cls, members in by_class.items() if accept(cls) for i in members)
+        classes = tuple(cls for cls in by_class if accept(cls))
+        indices = world.derived.get(("objects-of-classes", classes))
+        if indices is None:
+            indices = world.derived[("objects-of-classes", classes)] = sorted(
+                i for cls in classes for i in by_class[cls])
         if not indices:
             return []
         found = projected_boxes(world, self.model, self.c2w, indices)
