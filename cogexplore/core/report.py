@@ -60,6 +60,8 @@ def bootstrap_median_ci(values: np.ndarray, seed: int = 0, level: float = 0.95) 
     if values.size == 0:
         return math.nan, math.nan
     rng = np.random.default_rng(seed)
+    # Sorted first, so the interval depends on the values only, not on the order records were found.
+    values = np.sort(np.asarray(values, dtype=float))
     samples = rng.choice(values, size=(BOOTSTRAP_SAMPLES, values.size), replace=True)
     medians = np.median(samples, axis=1)
     lo, hi = np.quantile(medians, [(1 - level) / 2, 1 - (1 - level) / 2])

@@ -60,3 +60,13 @@ def test_summary_statistics():
 def test_report_on_a_directory_without_records_names_it(tmp_path):
     with pytest.raises(CogExploreError, match=str(tmp_path)):
         load_records(tmp_path)
+
+
+def test_bootstrap_interval_does_not_depend_on_record_order():
+    import numpy as np
+
+    values = np.array([48.9, 13.5, 95.1, 122.8, 40.7, 12.7, 300.0, 64.8, 17.4, 87.3, 51.0, 33.3, 20.1, 70.2, 15.5])
+    reference = bootstrap_median_ci(values)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        assert bootstrap_median_ci(rng.permutation(values)) == reference
