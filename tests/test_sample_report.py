@@ -14,6 +14,7 @@ def test_sample_report_covers_every_task_and_method():
     assert {r["task"] for r in rows} == TASKS
     assert {r["method"] for r in rows} == {"vefep", "frontier_utility", "oracle"}
     for r in rows:
+        assert int(r["episodes"]) == 3, r  # the experiment's three seeds
         if r["method"] == "oracle":  # the A* direct-path reference
             assert abs(float(r["path_median_m"]) - float(r["direct_path_m"])) < 0.1
     for scene in ("office1", "office2", "school"):

@@ -257,9 +257,23 @@ def write_report(directory: Path, out: Path | None = None, replays: bool = True,
     if replays:
         from cogexplore.core.replay import write_replays
 
-        chosen = sorted(records, key=lambda r: (r["task"], method_of(r), r.get("seed", 0)))
-        write_replays(chosen[:max_replays] if max_replays is not None else chosen, out_dir / "replays")
+        write_replays(replay_order(records)[:max_replays] if max_replays is not None else replay_order(records),
+                      out_dir / "replays")
     return out_dir
+
+
+def replay_order(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Episodes in the order replays are written, so that a ``--max-replays`` cap keeps a spread:
+    the lowest seed of every (task, method) first (methods interleaved within a task), then the
+    second-lowest, and so on."""
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
+    for r in records:
+        groups[(r["task"], method_of(r))].append(r)
+    ranked = []
+    for (task, method), recs in groups.items():
+        for rank, r in enumerate(sorted(recs, key=lambda r: r.get("seed", 0))):
+            ranked.append(((rank, task, method), r))
+    return [r for _, r in sorted(ranked, key=lambda x: x[0])]
 
 
 def report_command(argv: list[str]) -> int:

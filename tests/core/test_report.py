@@ -70,3 +70,12 @@ def test_bootstrap_interval_does_not_depend_on_record_order():
     rng = np.random.default_rng(3)
     for _ in range(5):
         assert bootstrap_median_ci(rng.permutation(values)) == reference
+
+
+def test_replay_cap_keeps_a_spread_over_tasks_and_methods():
+    from cogexplore.core.report import replay_order
+
+    records = [{"task": t, "selector": m, "seed": s} for t in ("b", "a") for m in ("y", "x") for s in (2, 0, 1)]
+    order = [(r["task"], r["selector"], r["seed"]) for r in replay_order(records)]
+    assert order[:4] == [("a", "x", 0), ("a", "y", 0), ("b", "x", 0), ("b", "y", 0)]
+    assert order[4:6] == [("a", "x", 1), ("a", "y", 1)] and len(order) == 12 and len(set(order)) == 12
