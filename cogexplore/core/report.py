@@ -257,8 +257,8 @@ def write_report(directory: Path, out: Path | None = None, replays: bool = True,
     if replays:
         from cogexplore.core.replay import write_replays
 
-        write_replays(replay_order(records)[:max_replays] if max_replays is not None else replay_order(records),
-                      out_dir / "replays")
+        chosen = replay_order(records)
+        write_replays(chosen[:max_replays] if max_replays is not None else chosen, out_dir / "replays")
     return out_dir
 
 
