@@ -43,11 +43,20 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
     from cogexplore.core.loop import run_episode
     from cogexplore.core.pipeline import build_pipeline, episode_settings, loop_config, task_from_config
     from cogexplore.core.progress import EpisodeProgress
-    from cogexplore.core.results import DecisionLog, ResultStore, episode_key, write_json_atomic
+    from cogexplore.core.results import (
+        DecisionLog,
+        ResultStore,
+        code_fingerprint,
+        config_key,
+        episode_key,
+        write_json_atomic,
+    )
 
     settings = episode_settings(cfg)
     resolved = OmegaConf.to_container(cfg, resolve=True)
-    key = episode_key(resolved)
+    # The code that will run enters the key: after a code change a rerun reruns, identical code skips.
+    code = code_fingerprint(resolved)
+    key = episode_key(resolved, code)
     store = ResultStore(store_dir) if store_dir is not None else None
     results_cfg = cfg.get("results") or {}
     if store is not None and results_cfg.get("skip_finished", True):
@@ -86,7 +95,8 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
         decisions.close()
         pipeline.close()
     result = episode.result.to_dict()
-    result.update(plugins=dict(pipeline.names), key=key, run_dir=str(run_dir), config=resolved)
+    result.update(plugins=dict(pipeline.names), key=key, config_key=config_key(resolved), code=code,
+                  run_dir=str(run_dir), config=resolved)
     # Facts about this particular run, not the episode: excluded from determinism comparisons.
     result["run"] = {"started": started, "finished": time.time(), "pid": os.getpid(), "host": socket.gethostname()}
     write_json_atomic(run_dir / "result.json", result)

@@ -12,11 +12,14 @@ from cogexplore.core.results import ResultStore, episode_key, write_json_atomic
 from cogexplore.testing.doubles import DOUBLES
 
 
+CODE = {"cogexplore_version": "0.1.0", "source_sha": "s", "distributions": {"cogexplore": "0.1.0"}, "modules": {}}
+
+
 def test_key_ignores_output_settings_but_not_what_the_episode_does():
     base = {"seed": 0, "selector": {"name": "a"}, "output": {"topdown_png": True}}
-    assert episode_key(base) == episode_key({**base, "output": {"topdown_png": False}})
-    assert episode_key(base) != episode_key({**base, "seed": 1})
-    assert episode_key(base) != episode_key({**base, "selector": {"name": "b"}})
+    assert episode_key(base, CODE) == episode_key({**base, "output": {"topdown_png": False}}, CODE)
+    assert episode_key(base, CODE) != episode_key({**base, "seed": 1}, CODE)
+    assert episode_key(base, CODE) != episode_key({**base, "selector": {"name": "b"}}, CODE)
 
 
 def test_atomic_write_leaves_no_temporary_files(tmp_path):
