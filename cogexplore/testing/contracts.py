@@ -33,6 +33,7 @@ from cogexplore.core.types import (
     ObjectPoint,
     Observation,
     Pose,
+    Task,
 )
 from cogexplore.testing import doubles
 
@@ -47,6 +48,10 @@ class PluginContract:
     registry: ClassVar[Registry] = default_registry
     #: Config overrides used by the default ``make_plugin``.
     config_overrides: ClassVar[dict[str, Any]] = {}
+    #: Extra Hydra search-path entries (``"file:///abs/conf"``, ``"pkg://my_plugin.conf"``) holding
+    #: the plugin's ``<slot>/<name>.yaml`` when it is not installed through a ``cogexplore.conf``
+    #: entry point (e.g. tested from a source checkout).
+    config_search_path: ClassVar[tuple[str, ...]] = ()
 
     def plugin_class(self) -> type:
         return self.registry.load(self.slot, self.plugin_name)
@@ -70,20 +75,39 @@ class PluginContract:
             self.registry.build(self.slot, {"name": self.plugin_name, "no_such_key_xyz": 1}, PluginContext())
 
     def test_shipped_config_file_composes(self) -> None:
-        """If a conf/<slot>/<name>.yaml is on the config search path, it merges into Config."""
+        """The plugin's conf/<slot>/<name>.yaml (if it ships one) composes and merges into Config.
+
+        Skips only when no such file is on the config search path; a file that is there but does
+        not parse, does not compose or holds a key the Config lacks fails, naming the file.
+        """
         from hydra import compose, initialize_config_module
         from hydra.core.global_hydra import GlobalHydra
         from omegaconf import OmegaConf
 
+        where = f"{self.slot}/{self.plugin_name}.yaml"
+        overrides = [f"hydra.searchpath=[{','.join(self.config_search_path)}]"] if self.config_search_path else []
         GlobalHydra.instance().clear()
-        with initialize_config_module(config_module="cogexplore.conf", version_base="1.3"):
-            try:
-                cfg = compose(config_name="config", overrides=[f"{self.slot}={self.plugin_name}"])
-            except Exception as e:  # no shipped file for this plugin: nothing to check
-                pytest.skip(f"no config file {self.slot}/{self.plugin_name}.yaml on the search path ({e})")
-        node = OmegaConf.to_container(cfg[self.slot], resolve=True)
-        assert node["name"] == self.plugin_name
-        self.registry.make_config(self.slot, self.plugin_name, {k: v for k, v in node.items() if k != "name"})
+        try:
+            with initialize_config_module(config_module="cogexplore.conf", version_base="1.3"):
+                loader = GlobalHydra.instance().config_loader()
+                shipped = loader.get_group_options(self.slot, config_name="config", overrides=overrides)
+                if self.plugin_name not in shipped:
+                    pytest.skip(f"no config file {where} on the config search path")
+                try:
+                    cfg = compose(config_name="config", overrides=[*overrides, f"{self.slot}={self.plugin_name}"])
+                except Exception as e:
+                    pytest.fail(f"config file {where} does not compose: {type(e).__name__}: {e}", pytrace=False)
+        finally:
+            GlobalHydra.instance().clear()
+        try:
+            node = OmegaConf.to_container(cfg[self.slot], resolve=True)
+        except Exception as e:
+            pytest.fail(f"config file {where} does not resolve: {type(e).__name__}: {e}", pytrace=False)
+        assert node.get("name") == self.plugin_name, f"{where}: 'name' is {node.get('name')!r}, not {self.plugin_name!r}"
+        try:
+            self.registry.make_config(self.slot, self.plugin_name, {k: v for k, v in node.items() if k != "name"})
+        except Exception as e:
+            pytest.fail(f"config file {where} does not fit {self.plugin_name}'s Config: {e}", pytrace=False)
 
 
 def box_room_scan(origin_xy: tuple[float, float] = (2.0, 2.0), size: float = 6.0, beams: int = 9, azimuths: int = 180) -> LidarScan:
@@ -199,26 +223,56 @@ def sample_observation() -> Observation:
     return Observation(time_s=0.0, pose=Pose(0.0, 0.0), lidar=box_room_scan((0.5, 0.5)), cameras={"front": sample_camera()})
 
 
+#: Where the object in :func:`sample_camera` is: 3 m ahead of the camera, on its axis.
+SAMPLE_OBJECT_XYZ = (3.0, 0.025, 1.025)
+
+
 class DetectorContract(PluginContract):
     slot = "detector"
+    #: How many times the sample observation is shown before tracks are checked.
+    frames: ClassVar[int] = 5
+    #: How far (m) the fused track of the sample object may lie from :meth:`sample_object`'s centre.
+    track_tolerance_m: ClassVar[float] = 0.75
 
     def sample_observation(self) -> Observation:
         return sample_observation()
 
+    def sample_object(self) -> tuple[str, np.ndarray]:
+        """Label and world centre of an object plainly in view in :meth:`sample_observation`."""
+        return "fire extinguisher", np.array(SAMPLE_OBJECT_XYZ)
+
     def test_detect_returns_detections_and_tracks(self) -> None:
         det = self.make_plugin()
         det.reset()
-        for _ in range(5):
-            out = det.detect(self.sample_observation(), ["fire extinguisher"])
+        label, _ = self.sample_object()
+        for _ in range(self.frames):
+            out = det.detect(self.sample_observation(), [label])
             assert isinstance(out, list)
         for track in det.object_points():
             assert isinstance(track, ObjectPoint) and np.asarray(track.xyz).shape == (3,)
             assert 0.0 <= track.confidence <= 1.0
 
+    def test_sample_object_becomes_a_track_near_it(self) -> None:
+        det = self.make_plugin()
+        det.reset()
+        label, xyz = self.sample_object()
+        detections = []
+        for _ in range(self.frames):
+            detections += det.detect(self.sample_observation(), [label])
+        assert any(d.label == label for d in detections), (
+            f"no '{label}' detection in {self.frames} views of it (detections: {[d.label for d in detections]})"
+        )
+        tracks = [t for t in det.object_points() if t.label == label]
+        assert tracks, f"'{label}' was detected but object_points() holds no '{label}' track"
+        dist = min(float(np.linalg.norm(np.asarray(t.xyz, dtype=float) - xyz)) for t in tracks)
+        assert dist <= self.track_tolerance_m, (
+            f"nearest '{label}' track is {dist:.2f} m from the object at {xyz.tolist()} (tolerance {self.track_tolerance_m} m)"
+        )
+
     def test_reset_clears_tracks(self) -> None:
         det = self.make_plugin()
         det.reset()
-        det.detect(self.sample_observation(), ["fire extinguisher"])
+        det.detect(self.sample_observation(), [self.sample_object()[0]])
         det.reset()
         assert det.object_points() == []
 
@@ -310,37 +364,210 @@ class MemoryContract(PluginContract):
         assert mem.recall() == []
 
 
-class EnvironmentContract(PluginContract):
-    slot = "env"
+def _path_length(path: np.ndarray) -> float:
+    return float(np.linalg.norm(np.diff(np.asarray(path, dtype=float)[:, :2], axis=0), axis=1).sum())
 
-    def sample_task(self) -> Any:
-        return doubles.DEFAULT_TASK
+
+def _distance_to_polyline(xy: np.ndarray, path: np.ndarray) -> float:
+    """Distance from a 2D point to the nearest point of a polyline."""
+    pts = np.asarray(path, dtype=float)[:, :2]
+    if len(pts) == 1:
+        return float(np.linalg.norm(xy - pts[0]))
+    a, b = pts[:-1], pts[1:]
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", xy - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12), 0.0, 1.0)
+    return float(np.min(np.linalg.norm(a + t[:, None] * ab - xy, axis=1)))
+
+
+class EnvironmentContract(PluginContract):
+    """What the loop relies on from an environment backend, checked on one task of its own.
+
+    A subclass names a task its backend can load (``task``); the checks use only the
+    :class:`EnvironmentBackend` interface and the :class:`GroundTruth` it returns, so a backend
+    other than the built-in simulator can pass them. The task must start clear of the target
+    (not already a success) with the target reachable, inside a bounded scene (a straight line of
+    ``far_m`` from the start meets an obstacle).
+    """
+
+    slot = "env"
+    #: The task the checks run (its scene must be loadable by the backend). Required.
+    task: ClassVar[Task | None] = None
+    #: Whether observations carry a lidar scan.
+    has_lidar: ClassVar[bool] = True
+    #: Camera names every observation must carry (empty: no cameras expected).
+    camera_names: ClassVar[tuple[str, ...]] = ()
+    #: Whether ``render_topdown`` draws the scene (False: it must return None).
+    renders_topdown: ClassVar[bool] = False
+    #: Whether the same seed and task give identical observations.
+    deterministic: ClassVar[bool] = True
+    #: Length of the straight drive used to provoke contact with the scene's boundary.
+    far_m: ClassVar[float] = 1000.0
+    #: How far (m) a motion may deviate from the commanded polyline (controller tracking error).
+    path_tolerance_m: ClassVar[float] = 0.05
+
+    def sample_task(self) -> Task:
+        assert self.task is not None, f"{type(self).__name__}: set the class attribute `task` to a task of this backend"
+        return self.task
+
+    def started(self, seed: int = 0) -> tuple[Any, Observation]:
+        env = self.make_plugin(seed=seed)
+        return env, env.reset(self.sample_task())
+
+    # -- observations ----------------------------------------------------------------------------
+    def check_observation(self, obs: Observation, where: str) -> None:
+        assert isinstance(obs, Observation), f"{where}: {type(obs).__name__} is not an Observation"
+        assert isinstance(obs.pose, Pose) and np.isfinite(obs.pose.xyz).all(), f"{where}: bad pose {obs.pose}"
+        assert np.isfinite(obs.time_s) and obs.time_s >= 0.0, f"{where}: time_s {obs.time_s}"
+        if self.has_lidar:
+            scan = obs.lidar
+            assert isinstance(scan, LidarScan), f"{where}: no lidar scan"
+            n = len(scan.ranges)
+            assert n > 0 and scan.origin.shape == (3,) and scan.directions.shape == (n, 3), (
+                f"{where}: lidar origin {scan.origin.shape}, directions {scan.directions.shape}, ranges ({n},)"
+            )
+            assert np.allclose(np.linalg.norm(scan.directions, axis=1), 1.0, atol=1e-4), f"{where}: lidar directions not unit"
+            assert not np.isnan(scan.ranges).any() and (scan.ranges > 0).all(), f"{where}: lidar ranges NaN or <= 0"
+            assert scan.max_range > 0 and scan.hit_mask.any(), f"{where}: lidar hit nothing"
+            if scan.shape is not None:
+                assert scan.shape[0] * scan.shape[1] == n, f"{where}: lidar shape {scan.shape} for {n} rays"
+            assert np.linalg.norm(scan.origin[:2] - obs.pose.xy) < 0.5, f"{where}: lidar origin away from the robot"
+        assert sorted(obs.cameras) == sorted(self.camera_names), (
+            f"{where}: cameras {sorted(obs.cameras)}, expected {sorted(self.camera_names)}"
+        )
+        for name, frame in obs.cameras.items():
+            h, w = frame.shape
+            assert frame.name == name, f"{where}: camera '{name}' frame is named '{frame.name}'"
+            assert frame.rgb.shape == (h, w, 3) and frame.rgb.dtype == np.uint8, f"{where}: camera '{name}' rgb {frame.rgb.shape} {frame.rgb.dtype}"
+            assert frame.depth.shape == (h, w) and h > 0 and w > 0, f"{where}: camera '{name}' depth {frame.depth.shape}"
+            assert not np.isnan(frame.depth).any() and (frame.depth > 0).all(), f"{where}: camera '{name}' depth NaN or <= 0"
+            assert len(frame.intrinsics) == 4 and frame.intrinsics[0] > 0 and frame.intrinsics[1] > 0
+            c2w = np.asarray(frame.camera_to_world, dtype=float)
+            assert c2w.shape == (4, 4) and np.allclose(c2w[:3, :3] @ c2w[:3, :3].T, np.eye(3), atol=1e-6), (
+                f"{where}: camera '{name}' camera_to_world is not a rigid transform"
+            )
+            assert np.linalg.norm(c2w[:2, 3] - obs.pose.xy) < 0.5, f"{where}: camera '{name}' away from the robot"
+            for key in ("instance_ids", "region_ids"):
+                arr = getattr(frame, key)
+                assert arr is None or arr.shape == (h, w), f"{where}: camera '{name}' {key} {arr.shape}"
 
     def test_reset_observes_the_start(self) -> None:
-        env = self.make_plugin()
+        env, obs = self.started()
         task = self.sample_task()
-        obs = env.reset(task)
-        assert isinstance(obs, Observation) and isinstance(obs.pose, Pose)
+        self.check_observation(obs, "reset")
+        assert obs.time_s == 0.0, f"reset: the clock starts at {obs.time_s}, not 0"
         if task.start is not None:
-            assert obs.pose.distance_to(task.start.xy) < 0.5
+            assert obs.pose.distance_to(task.start.xy) < 0.05, f"reset: robot at {obs.pose}, task starts at {task.start}"
 
-    def test_move_along_advances_time_and_reports_distance(self) -> None:
-        env = self.make_plugin()
-        task = self.sample_task()
-        obs = env.reset(task)
+    def test_reset_again_restarts_the_episode(self) -> None:
+        env, first = self.started()
+        env.move_along(env.ground_truth().shortest_path(first.pose.xyz), 2.0)
+        again = env.reset(self.sample_task())
+        assert again.time_s == 0.0 and again.pose.distance_to(first.pose.xy) < 1e-6, (
+            f"second reset: t={again.time_s}, pose {again.pose}; first reset: pose {first.pose}"
+        )
+
+    def test_same_seed_same_observation(self) -> None:
+        if not self.deterministic:
+            return
+        _, a = self.started(seed=4)
+        _, b = self.started(seed=4)
+        assert a.pose == b.pose
+        if self.has_lidar:
+            np.testing.assert_array_equal(a.lidar.ranges, b.lidar.ranges)
+        for name in a.cameras:
+            np.testing.assert_array_equal(a.cameras[name].depth, b.cameras[name].depth)
+
+    # -- motion ----------------------------------------------------------------------------------
+    def test_move_along_a_free_path_stops_at_the_budget(self) -> None:
+        env, obs = self.started()
+        path = env.ground_truth().shortest_path(obs.pose.xyz)
+        assert path is not None and len(path) >= 2 and _path_length(path) > 1.5, f"shortest path {path}"
+        res = env.move_along(path, 1.0)
+        assert isinstance(res, MoveResult)
+        self.check_observation(res.observation, "move_along")
+        assert not res.blocked, f"blocked on the ground truth's own shortest path at {res.observation.pose}"
+        assert not res.reached_end, "reached the end of a path longer than the budget"
+        assert abs(res.distance_m - 1.0) <= self.path_tolerance_m, f"drove {res.distance_m} m of a 1.0 m budget"
+        assert res.elapsed_s > 0.0 and res.observation.time_s == pytest.approx(obs.time_s + res.elapsed_s)
+        pose = res.observation.pose
+        assert _distance_to_polyline(pose.xy, path) <= self.path_tolerance_m, f"robot at {pose} is off the path"
+        assert pose.distance_to(obs.pose.xy) <= res.distance_m + 1e-6, "moved farther than the reported distance"
+
+    def test_driving_the_shortest_path_reaches_success(self) -> None:
+        env, obs = self.started()
         gt = env.ground_truth()
         path = gt.shortest_path(obs.pose.xyz)
-        assert path is not None and len(path) >= 2
-        path3 = np.hstack([path[:, :2], np.zeros((len(path), 1))])
-        res = env.move_along(path3, 1.0)
-        assert isinstance(res, MoveResult)
-        assert 0.0 < res.distance_m <= 1.0 + 1e-6
-        assert res.elapsed_s > 0.0
+        res = env.move_along(path, 10.0 * _path_length(path) + 10.0)
+        self.check_observation(res.observation, "move_along")
+        assert res.reached_end and not res.blocked, f"stopped at {res.observation.pose} (blocked={res.blocked})"
+        assert gt.is_success(res.observation.pose), f"the end of the shortest path {res.observation.pose} is no success"
+        assert res.distance_m == pytest.approx(_path_length(path), abs=self.path_tolerance_m + 1e-3)
+        assert res.distance_m == pytest.approx(gt.direct_path_m, rel=0.05, abs=0.5), (
+            f"drove {res.distance_m:.2f} m along the shortest path, direct_path_m says {gt.direct_path_m:.2f} m"
+        )
 
+    def test_blocked_motion_stops_at_contact_and_never_teleports(self) -> None:
+        env, obs = self.started()
+        start = obs.pose.xy
+        heading = np.array([np.cos(obs.pose.yaw), np.sin(obs.pose.yaw)])
+        goal = start + self.far_m * heading
+        path = np.array([[*start, 0.0], [*goal, 0.0]])
+        res = env.move_along(path, 2.0 * self.far_m)
+        pose = res.observation.pose
+        assert res.blocked, f"drove {res.distance_m:.1f} m straight out of the scene without contact (at {pose})"
+        assert not res.reached_end
+        assert 0.0 <= res.distance_m < self.far_m
+        assert _distance_to_polyline(pose.xy, path) <= self.path_tolerance_m, f"robot at {pose} left the straight line"
+        assert abs(float(np.linalg.norm(pose.xy - start)) - res.distance_m) <= self.path_tolerance_m, (
+            f"reported {res.distance_m:.2f} m, moved {np.linalg.norm(pose.xy - start):.2f} m"
+        )
+        self.check_observation(res.observation, "blocked move_along")
+        onward = np.array([[*pose.xy, 0.0], [*goal, 0.0]])
+        again = env.move_along(onward, 2.0 * self.far_m)  # pushing on: no progress through the obstacle
+        assert again.blocked and again.distance_m <= self.path_tolerance_m, (
+            f"pushing against the obstacle moved the robot {again.distance_m:.2f} m further"
+        )
+
+    # -- ground truth ----------------------------------------------------------------------------
     def test_ground_truth_is_consistent(self) -> None:
-        env = self.make_plugin()
-        obs = env.reset(self.sample_task())
+        env, obs = self.started()
         gt = env.ground_truth()
-        assert gt.direct_path_m > 0
-        assert abs(gt.geodesic_distance(obs.pose.xyz) - gt.direct_path_m) <= max(0.5, 0.05 * gt.direct_path_m)
-        assert not gt.is_success(obs.pose)
+        target = np.asarray(gt.target_xyz, dtype=float)
+        assert target.shape == (3,) and np.isfinite(target).all(), f"target_xyz {target}"
+        assert np.isfinite(gt.direct_path_m) and gt.direct_path_m > 0, f"direct_path_m {gt.direct_path_m}"
+        assert gt.geodesic_distance(obs.pose.xyz) == pytest.approx(gt.direct_path_m, rel=0.05, abs=0.5)
+        assert not gt.is_success(obs.pose), "the task is a success at its start"
+        path = np.asarray(gt.shortest_path(obs.pose.xyz), dtype=float)
+        assert path.ndim == 2 and path.shape[1] == 3 and len(path) >= 2, f"shortest_path shape {path.shape}"
+        assert np.linalg.norm(path[0, :2] - obs.pose.xy) <= 0.5, f"shortest path starts at {path[0]}, robot at {obs.pose}"
+        assert gt.geodesic_distance(path[-1]) <= 0.5, f"shortest path ends {gt.geodesic_distance(path[-1]):.2f} m from success"
+        assert _path_length(path) == pytest.approx(gt.direct_path_m, rel=0.05, abs=0.5)
+        along = [gt.geodesic_distance(p) for p in path]
+        assert all(b <= a + 0.5 for a, b in zip(along, along[1:])), f"geodesic distance rises along the shortest path: {along}"
+        assert gt.geodesic_distance(np.array([*(obs.pose.xy + 10 * self.far_m), 0.0])) == float("inf"), (
+            "a point far outside the scene has a finite geodesic distance"
+        )
+
+    def test_ground_truth_is_fixed_for_the_episode(self) -> None:
+        env, obs = self.started()
+        before = (np.asarray(env.ground_truth().target_xyz).copy(), env.ground_truth().direct_path_m)
+        env.move_along(env.ground_truth().shortest_path(obs.pose.xyz), 2.0)
+        after = (np.asarray(env.ground_truth().target_xyz), env.ground_truth().direct_path_m)
+        np.testing.assert_array_equal(before[0], after[0])
+        assert before[1] == after[1], "direct_path_m changed when the robot moved"
+
+    # -- rendering -------------------------------------------------------------------------------
+    def test_render_topdown_as_declared(self, tmp_path: Any) -> None:
+        env, obs = self.started()
+        png = tmp_path / "topdown.png"
+        traj = np.array([obs.pose.xyz, obs.pose.xyz + [1.0, 0.0, 0.0]])
+        extent = env.render_topdown(png, traj)
+        if not self.renders_topdown:
+            assert extent is None, "render_topdown returned an extent: declare renders_topdown = True"
+            return
+        assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", f"no PNG written at {png}"
+        assert len(extent) == 4 and extent[0] < extent[1] and extent[2] < extent[3], f"extent {extent}"
+        x, y = obs.pose.xy
+        assert extent[0] <= x <= extent[1] and extent[2] <= y <= extent[3], f"start {obs.pose} outside extent {extent}"
+        bare = tmp_path / "bare.png"
+        assert env.render_topdown(bare, None, bare=True) is not None and bare.is_file()
