@@ -23,9 +23,12 @@ def test_table_has_one_row_per_task_and_method(sweep):
     assert sorted(r["method"] for r in rows) == ["double", "nearest_first"]
     for r in rows:
         assert int(r["episodes"]) == 3
-        assert float(r["path_ci_low_m"]) <= float(r["path_median_m"]) <= float(r["path_ci_high_m"])
+        assert r["path_ci_low_m"] == r["path_ci_high_m"] == ""  # 3 episodes: no interval
+        assert int(r["fallbacks"]) == 0 and int(r["decisions_total"]) > 0
     md = (out / "table.md").read_text()
-    assert md.count("\n") == 2 + len(rows) and "two_rooms" in md
+    table = [line for line in md.splitlines() if line.startswith("| two_rooms |")]
+    assert len(table) == len(rows) and all("| n<5 |" in line for line in table)
+    assert md.startswith("Shared by all rows: ") and "env=double" in md.splitlines()[0]
     assert "| two_rooms | double | nearest_first |" in (out / "significance.md").read_text()
     assert "success" in (out / "failures.md").read_text()
     png = out / "boxplots_two_rooms.png"
