@@ -1,6 +1,6 @@
-"""Optional compiled scan update for ``mapper=voxel``: traversal, per-scan dedup and log-odds in one pass.
+"""Compiled scan update for ``mapper=voxel``: traversal, per-scan dedup and log-odds in one pass.
 
-With numba installed, :class:`~cogexplore.plugins.mapper.voxel.VoxelMapper` hands each scan to
+:class:`~cogexplore.plugins.mapper.voxel.VoxelMapper` hands each scan to
 :func:`update_scan` instead of the numpy path (:mod:`.raytrace` plus gather/scatter). The result is the same
 map bit for bit: every crossing is computed with the same float32 operations in the same order as
 :func:`.raytrace.traversed_keys` (no fast-math, so no fused multiply-add), and the update is the
@@ -9,8 +9,9 @@ win over free space. What changes is the cost: no temporaries, and the log-odds 
 voxel once instead of once per ray crossing it. It also reports exactly which voxels changed state
 (unknown / free / occupied), so the 2D view re-reads only their columns.
 
-Importing this module raises ImportError without numba; the mapper then runs the numpy path
-(both are tested to agree). Compiled on first use and cached on disk (``__pycache__``).
+numba is a dependency of cogexplore. Importing this module raises ImportError without it; the
+mapper then warns and runs the numpy path (both are tested to agree). Compiled on first use and
+cached on disk (``__pycache__``).
 """
 
 from __future__ import annotations

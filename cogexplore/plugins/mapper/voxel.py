@@ -3,10 +3,10 @@
 Same update rule as OctoMap (hit/miss log-odds, clamping, occupied wins over free within one
 scan, the end voxel of a ray is not freed, every voxel updated at most once per scan), but stored as
 one numpy array and updated for a whole scan at once. Two interchangeable implementations produce
-the same map bit for bit: with numba installed, one compiled pass traverses all rays, drops the
+the same map bit for bit: with numba (a dependency), one compiled pass traverses all rays, drops the
 rays' duplicate voxels with a byte mask and updates each voxel once (:mod:`.scan_kernel`);
-otherwise the traversal of all rays is enumerated by :mod:`.raytrace` and the free update is a
-gather/add/scatter that is idempotent under duplicate keys (every duplicate computes the same new
+if numba cannot be imported (a warning says so), the traversal of all rays is enumerated by
+:mod:`.raytrace` and the free update is a gather/add/scatter that is idempotent under duplicate keys (every duplicate computes the same new
 value from the same old one). The grid grows in x/y as the robot explores (or stays inside fixed
 ``bounds_m``); z spans [z_min_m, z_max_m].
 
@@ -37,15 +37,19 @@ _KERNEL: object = None
 
 
 def _scan_kernel():
-    """:func:`.scan_kernel.update_scan`, or None without numba (imported on first use: numba is slow to load)."""
+    """:func:`.scan_kernel.update_scan`, or None when numba cannot be imported (imported on first
+    use: numba is slow to load). numba is a dependency, so the fallback is a degraded install and
+    is logged at warning level, once per process."""
     global _KERNEL
     if _KERNEL is None:
         try:
             from cogexplore.plugins.mapper.scan_kernel import update_scan
 
             _KERNEL = update_scan
-        except ImportError:
-            log.debug("numba not installed: mapper=voxel uses the numpy scan update")
+        except ImportError as e:
+            log.warning("mapper=voxel: the compiled scan update is unavailable (%s); falling back to the numpy "
+                        "scan update (same map, about 2x slower). numba is a dependency of cogexplore: "
+                        "reinstall it (pip install 'numba>=0.68')", e)
             _KERNEL = False
     return _KERNEL or None
 
@@ -145,7 +149,7 @@ class VoxelMapper(Mapper):
     #: Above this many possibly-changed voxels in a scan (a fresh area), the scan's whole x/y box
     #: is re-read instead of single columns.
     WATCH_LIMIT = 60_000
-    #: Use the compiled scan update (:mod:`.scan_kernel`) when numba is installed.
+    #: Use the compiled scan update (:mod:`.scan_kernel`); False forces the numpy path (tests, benchmarks).
     use_kernel = True
 
     def __init__(self, config: VoxelMapperConfig | None = None, context: PluginContext | None = None) -> None:

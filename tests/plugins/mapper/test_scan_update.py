@@ -77,24 +77,23 @@ def full_view(m: VoxelMapper) -> np.ndarray:
     return classify(occ, known | m._cols.visited, m._cols.radius_cells)
 
 
+def require_kernel() -> None:
+    """numba is a dependency (pyproject.toml): its absence is a broken install, not a reason to skip."""
+    assert _scan_kernel() is not None, "the compiled scan update is unavailable: numba is not importable"
+
+
 def mappers():
     cfg = VoxelMapperConfig(bounds_m=[-0.5, -0.5, 9.5, 7.5])  # fixed extent: the reference needs it
-    out = {}
     a = VoxelMapper(cfg)
     a.use_kernel = False
-    out["numpy"] = a
-    if _scan_kernel() is not None:
-        b = VoxelMapper(cfg)
-        out["compiled"] = b
-    return out
+    return {"numpy": a, "compiled": VoxelMapper(cfg)}
 
 
 @pytest.mark.parametrize("path", ["numpy", "compiled"])
 def test_scan_update_equals_the_per_ray_reference(path):
-    ms = mappers()
-    if path not in ms:
-        pytest.skip("numba not installed")
-    m = ms[path]
+    if path == "compiled":
+        require_kernel()
+    m = mappers()[path]
     L = m._L.copy()
     for s in random_scans(6, seed=1):
         per_ray_reference(m, s, L)
@@ -103,8 +102,7 @@ def test_scan_update_equals_the_per_ray_reference(path):
 
 
 def test_compiled_and_numpy_paths_give_the_same_map_and_view():
-    if _scan_kernel() is None:
-        pytest.skip("numba not installed")
+    require_kernel()
     a, b = VoxelMapper(), VoxelMapper()  # growing maps, default settings
     a.use_kernel = False
     w = world()
@@ -125,8 +123,8 @@ def test_incremental_view_equals_a_full_recompute(path, monkeypatch):
     if path == "numpy":
         m.use_kernel = False
         monkeypatch.setattr(VoxelMapper, "WATCH_LIMIT", 3000)  # exercise both the column and window re-reads
-    elif _scan_kernel() is None:
-        pytest.skip("numba not installed")
+    else:
+        require_kernel()
     scans = random_scans(10, seed=3, beams=12, azimuths=240)
     for k, s in enumerate(scans):
         m.integrate(s)
@@ -152,3 +150,26 @@ def test_threshold_below_zero_still_exact():
             m.integrate(s)
             assert np.array_equal(m.traversability().cells, full_view(m))
     assert math.log(0.45 / 0.55) < 0
+
+
+def test_numpy_fallback_warns_when_numba_is_missing(monkeypatch, caplog):
+    """Without numba the mapper still maps (numpy path, same map) but says so at warning level."""
+    import sys
+
+    from cogexplore.plugins.mapper import voxel
+
+    monkeypatch.setattr(voxel, "_KERNEL", None)  # forget the kernel found earlier in this process
+    monkeypatch.delitem(sys.modules, "cogexplore.plugins.mapper.scan_kernel", raising=False)
+    monkeypatch.setitem(sys.modules, "numba", None)  # `import numba` now raises ImportError
+    scan = random_scans(1, seed=5)[0]
+    with caplog.at_level("WARNING", logger="cogexplore.plugins.mapper.voxel"):
+        m = VoxelMapper()
+        m.integrate(scan)
+        VoxelMapper().integrate(scan)
+    warnings = [r for r in caplog.records if r.levelname == "WARNING" and "numpy scan update" in r.getMessage()]
+    assert len(warnings) == 1, caplog.text  # once per process, not once per scan
+    assert "numba" in warnings[0].getMessage()
+    ref = VoxelMapper()
+    ref.use_kernel = False
+    ref.integrate(scan)
+    assert np.array_equal(m._L, ref._L)
