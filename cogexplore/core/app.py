@@ -97,6 +97,7 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
     result = episode.result.to_dict()
     result.update(plugins=dict(pipeline.names), key=key, config_key=config_key(resolved), code=code,
                   run_dir=str(run_dir), config=resolved)
+    result["plugin_info"] = {s: i for s in pipeline.names if (i := getattr(pipeline, s).record_info())}
     # Facts about this particular run, not the episode: excluded from determinism comparisons.
     result["run"] = {"started": started, "finished": time.time(), "pid": os.getpid(), "host": socket.gethostname()}
     write_json_atomic(run_dir / "result.json", result)

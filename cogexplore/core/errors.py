@@ -31,10 +31,26 @@ class SceneError(CogExploreError):
 
 
 class LLMError(CogExploreError):
-    """A language-model call failed after its retries.
+    """A language-model call failed after its retries (a transient fault: timeout, rate limit,
+    server error, dropped connection, malformed reply); callers may fall back and record it.
 
     ``usage`` accounts the time the failed call cost (attempts and backoff waits), so that callers
     can charge it to the mission clock; ``faults`` lists what went wrong on each attempt.
+    """
+
+    def __init__(self, message: str, *, usage: object = None, faults: list[dict] | None = None) -> None:
+        super().__init__(message)
+        self.usage = usage
+        self.faults = list(faults or [])
+
+
+class LLMRejectedError(CogExploreError):
+    """The model's provider refused the request: bad or missing key, unknown model, invalid
+    request, no permission. No retry can help and a fallback would silently replace the method
+    under test, so the episode aborts with this one line (no record is written).
+
+    Deliberately not a subclass of :class:`LLMError`: the plugins that fall back on LLMError (a
+    transient failure after its retries) must not catch it. ``usage`` and ``faults`` as there.
     """
 
     def __init__(self, message: str, *, usage: object = None, faults: list[dict] | None = None) -> None:

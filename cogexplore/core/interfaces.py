@@ -82,6 +82,12 @@ class Plugin(abc.ABC):
     def close(self) -> None:
         """Release resources (servers, files). Called once when the episode ends."""
 
+    def record_info(self) -> dict[str, Any]:
+        """Facts about how this plugin ran, written into the episode record under
+        ``plugin_info.<slot>`` (e.g. the model or similarity backend actually used). JSON-able;
+        empty by default, and empty dicts are left out of the record."""
+        return {}
+
 
 class GroundTruth(abc.ABC):
     """Privileged knowledge for evaluation. Strategies never see it, except a selector that

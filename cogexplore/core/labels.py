@@ -289,7 +289,7 @@ def generate_labels(
     meta = dict(prompt=rendered.text, template=rendered.template, prompt_hash=rendered.sha256)
     try:
         response = llm.complete([{"role": "user", "content": rendered.text}], **params)
-    except LLMError as e:
+    except LLMError as e:  # transient only: LLMRejectedError (a rejected request) aborts the run
         lost = e.usage if isinstance(e.usage, LLMUsage) else LLMUsage()  # the time the failure cost
         return LabelResult(fallback, usage=lost, fallback_reason=f"label LLM call failed: {e}", **meta)
     items = parse_list_reply(response.text)

@@ -3,7 +3,10 @@
 :class:`LLMClient.complete` adds what every caller needs around a chat completion: a timeout,
 retries with exponential backoff on transient failures (rate limits, server errors, timeouts,
 connection errors), token and cost accounting, an on-disk response cache for record/replay, and a
-concurrency limit. litellm is imported lazily (it is slow to import, and without
+concurrency limit. A request the provider rejects (authentication, unknown model, invalid request,
+no permission) raises :class:`LLMRejectedError` at once: it is not retried, and callers do not fall
+back on it, so a misconfigured model stops the run instead of being replaced by a fallback.
+litellm is imported lazily (it is slow to import, and without
 ``LITELLM_LOCAL_MODEL_COST_MAP`` it fetches its price list from the network at import time).
 
 API keys are read from the environment variable *named* by ``api_key_env`` at call time; the key
@@ -24,7 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from cogexplore.core.errors import ConfigError, LLMError
+from cogexplore.core.errors import ConfigError, LLMError, LLMRejectedError
 from cogexplore.core.types import LLMUsage
 
 #: Bump when the cache file layout or key recipe changes.
@@ -148,6 +151,48 @@ def _is_transient(litellm: Any, error: Exception) -> bool:
     return isinstance(error, (TimeoutError, ConnectionError))
 
 
+#: litellm's classes for requests the provider rejected: retrying cannot help.
+_REJECTED_CLASSES = (
+    "AuthenticationError",
+    "PermissionDeniedError",
+    "NotFoundError",
+    "BadRequestError",  # also ContextWindowExceededError, ContentPolicyViolationError, no provider
+    "UnprocessableEntityError",
+)
+#: The same by HTTP status, for errors litellm does not map onto one of those classes.
+_REJECTED_STATUS = {400: "bad request", 401: "authentication", 403: "permission", 404: "not found",
+                    422: "invalid request"}
+
+
+def _rejection(litellm: Any, error: Exception) -> str | None:
+    """What kind of rejection ``error`` is ("authentication", "not found", ...), or None if it is
+    not one (transient faults and anything unrecognised keep the retry-then-fallback path)."""
+    if _is_transient(litellm, error):
+        return None
+    status = getattr(error, "status_code", None)
+    if isinstance(status, int) and status in _REJECTED_STATUS:
+        return _REJECTED_STATUS[status]
+    for name in _REJECTED_CLASSES:
+        cls = getattr(litellm, name, None)
+        if isinstance(cls, type) and isinstance(error, cls):
+            return {
+                "AuthenticationError": "authentication",
+                "PermissionDeniedError": "permission",
+                "NotFoundError": "not found",
+            }.get(name, "bad request")
+    return None
+
+
+#: What to check, per kind of rejection (the message must name the fix, not just the failure).
+_REJECTION_HINTS = {
+    "authentication": "check the API key in the variable named by llm.api_key_env",
+    "permission": "the API key has no access to this model; check llm.model and the key",
+    "not found": "check llm.model (and llm.provider, llm.api_base)",
+    "bad request": "check llm.model, llm.provider and the request settings (llm.max_tokens, llm.extra_body)",
+}
+_REJECTION_HINTS["invalid request"] = _REJECTION_HINTS["bad request"]
+
+
 def _scrub(text: str, api_key: str | None) -> str:
     """``text`` without the key (before any truncation, which could leave a prefix of it)."""
     return text.replace(api_key, "***") if api_key and len(api_key) >= 4 else text
@@ -228,7 +273,11 @@ class LLMClient:
         self, messages: list[dict[str, Any]], *, grammar: str | None = None, **params: Any
     ) -> LLMResponse:
         """One chat completion. ``params`` override the config's sampling settings
-        (temperature, max_tokens, seed, extra_body, stop, ...). Raises LLMError after the retries."""
+        (temperature, max_tokens, seed, extra_body, stop, ...). Raises LLMError after the retries
+        of transient faults, LLMRejectedError (no retry) when the provider rejects the request.
+
+        A cache hit reports the token counts and the latency recorded with the response (cost 0,
+        ``cached_calls`` 1)."""
         request = self._request_params(grammar, params)
         key = self._cache_key(messages, request)
         cached = self._cache_read(key)
@@ -238,7 +287,9 @@ class LLMClient:
                 prompt_tokens=int(cached.get("prompt_tokens", 0)),
                 completion_tokens=int(cached.get("completion_tokens", 0)),
                 cost_usd=0.0,
-                latency_s=0.0,
+                # The latency recorded with the response: a replay charges the mission clock as the
+                # original run did (entries written before it was recorded replay as 0).
+                latency_s=float(cached.get("latency_s", 0.0) or 0.0),
                 cached_calls=1,
             )
             self._account(usage)
@@ -253,7 +304,7 @@ class LLMClient:
         try:
             response = self._call_with_retries(messages, request, faults, started)
             text, usage = self._read_response(response, time.perf_counter() - started)
-        except LLMError as e:
+        except (LLMError, LLMRejectedError) as e:
             # The time lost is real mission time: account it (calls=0, no completion was obtained).
             lost = LLMUsage(latency_s=time.perf_counter() - started)
             if not faults:
@@ -319,7 +370,7 @@ class LLMClient:
         if name:
             key = os.environ.get(name)
             if not key:
-                raise LLMError(
+                raise LLMRejectedError(
                     f"LLM {self.where()}: environment variable {name} (llm.api_key_env) is not set"
                 )
             return key
@@ -362,6 +413,14 @@ class LLMClient:
                 return response
             except Exception as e:  # litellm maps provider errors onto its own exception classes
                 last = e
+                rejection = _rejection(litellm, e)
+                if rejection is not None:
+                    faults.append(self._fault(made, e, started, retried=False, api_key=api_key))
+                    detail = _first_line(_scrub(str(e), api_key))
+                    raise LLMRejectedError(
+                        f"LLM {self.where()} rejected the request ({rejection}: {type(e).__name__}: "
+                        f"{detail}); {_REJECTION_HINTS[rejection]}"
+                    ) from None
                 retry = (_is_transient(litellm, e) or isinstance(e, LLMError)) and attempt < attempts - 1
                 delay = self.config.backoff_s * (2**attempt) if retry else 0.0
                 faults.append(self._fault(made, e, started, retried=retry, backoff_s=delay, api_key=api_key))
@@ -450,6 +509,8 @@ class LLMClient:
             "prompt_tokens": usage.prompt_tokens,
             "completion_tokens": usage.completion_tokens,
             "cost_usd": usage.cost_usd,
+            # Wall time of the call that produced the reply (retries and backoff included).
+            "latency_s": usage.latency_s,
             "created": time.time(),
         }
         try:
@@ -517,4 +578,4 @@ def usage_to_dict(usage: LLMUsage) -> dict[str, Any]:
     return d
 
 
-__all__ = ["LLMClient", "LLMConfig", "LLMResponse", "make_llm", "usage_to_dict"]
+__all__ = ["LLMClient", "LLMConfig", "LLMRejectedError", "LLMResponse", "make_llm", "usage_to_dict"]

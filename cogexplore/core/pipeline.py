@@ -212,10 +212,19 @@ def build_pipeline(
     context = make_context(cfg, seed, run_dir)
     built: dict[str, Any] = {}
     names: dict[str, str] = {}
-    for slot in SLOTS:
-        node = cfg.get(slot)
-        if node is None:
-            raise ConfigError(f"the config has no '{slot}' section; choose a plugin with {slot}=<name>")
-        built[slot] = reg.build(slot, _plain(node), context)
-        names[slot] = str(_plain(node).get("name"))
+    try:
+        for slot in SLOTS:
+            node = cfg.get(slot)
+            if node is None:
+                raise ConfigError(f"the config has no '{slot}' section; choose a plugin with {slot}=<name>")
+            built[slot] = reg.build(slot, _plain(node), context)
+            names[slot] = str(_plain(node).get("name"))
+    except BaseException:
+        # A plugin that refuses its config must not leave the others' resources (or a local model
+        # server) running.
+        for plugin in built.values():
+            plugin.close()
+        if context.llm is not None and hasattr(context.llm, "close"):
+            context.llm.close()
+        raise
     return Pipeline(context=context, names=names, **built)

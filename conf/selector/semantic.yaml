@@ -12,7 +12,8 @@ revisit:
   radius_m: 1.5
   # Utility is multiplied by (1 - penalty) per visited position within radius_m.
   penalty: 0.8
-# Similarity backend: auto (embedding model if installed, else lexical), embedding, or lexical.
+# Similarity backend: embedding (all-MiniLM-L6-v2; an error if not installed), auto (embedding if it
+# loads, else lexical, recorded in the episode record), or lexical.
 backend: auto
 # Similarities at or below this count as unrelated.
 similarity_floor: 0.15

@@ -12,8 +12,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from cogexplore.core.errors import ConfigError, LLMError
+from cogexplore.core.errors import ConfigError, LLMError, LLMRejectedError
 from cogexplore.core.llm import LLMClient, LLMConfig, make_llm
+from cogexplore.testing.fault_server import FaultInjectingLLMServer
 from cogexplore.testing.llm_server import ChatRequest, ScriptedLLMServer, ScriptedReply
 
 CONF_LLM = Path(__file__).resolve().parents[2] / "conf" / "llm"
@@ -105,8 +106,42 @@ def test_gives_up_after_retries_with_one_line_error(server: ScriptedLLMServer) -
     assert server.request_count == 3
 
 
-def test_client_errors_are_not_retried(server: ScriptedLLMServer) -> None:
-    server.set_script(ScriptedReply(status=400, text="bad request"))
+@pytest.mark.parametrize(
+    ("fault", "kind", "hint"),
+    [
+        ("400", "bad request", "llm.max_tokens"),
+        ("401", "authentication", "llm.api_key_env"),
+        ("403", "permission", "llm.model"),
+        ("404", "not found", "llm.model"),
+    ],
+)
+def test_rejections_are_not_retried_and_not_llm_errors(fault: str, kind: str, hint: str) -> None:
+    """A rejected request raises LLMRejectedError at once: callers that fall back on LLMError
+    (transient faults) must not catch it, so the run stops instead of substituting a fallback."""
+    with FaultInjectingLLMServer(faults=[fault], rate=1.0) as server:
+        client = client_for(server, retries=3, backoff_s=0.0)
+        with pytest.raises(LLMRejectedError) as info:
+            client.complete(user("x"))
+        assert server.request_count == 1
+        url = server.url
+    assert not isinstance(info.value, LLMError)
+    msg = str(info.value)
+    assert "\n" not in msg and f"rejected the request ({kind}" in msg and hint in msg
+    assert "openai/scripted" in msg and url in msg
+    assert info.value.usage.latency_s > 0 and client.total_usage.calls == 0
+    assert [e["event"] for e in client.drain_faults()] == ["fault", "gave_up"]
+
+
+def test_unknown_model_without_provider_is_a_rejection() -> None:
+    """A model name litellm cannot route (a typo in llm.model) fails before any request."""
+    client = LLMClient(LLMConfig(model="gpt-3.5-turbo-typo-xyz", retries=3), sleep=lambda s: None)
+    with pytest.raises(LLMRejectedError, match="gpt-3.5-turbo-typo-xyz.*bad request"):
+        client.complete(user("x"))
+
+
+def test_other_client_errors_stay_transient_llm_errors(server: ScriptedLLMServer) -> None:
+    """A status that is not a rejection (409 here) keeps the recorded-fallback path (not retried)."""
+    server.set_script(ScriptedReply(status=409, text="conflict"))
     client = client_for(server, retries=3, backoff_s=0.0)
     with pytest.raises(LLMError, match="1 attempt"):
         client.complete(user("x"))
@@ -156,6 +191,26 @@ def test_cache_replays_without_requests(server: ScriptedLLMServer, tmp_path: Pat
     assert not list(tmp_path.rglob(".tmp-*"))  # atomic writes leave no temporaries
 
 
+def test_cache_hit_reports_the_recorded_latency(server: ScriptedLLMServer, tmp_path: Path) -> None:
+    """A replay charges the clock what the original call cost (retries and backoff included), so
+    charge_llm_latency reproduces the original mission time, not a free, instant model."""
+    server.set_script([ScriptedReply(status=503, text="busy"), ScriptedReply(text="slow reply", delay_s=0.2)])
+    recorder = LLMClient(
+        LLMConfig(model="scripted", provider="openai", api_base=server.url, retries=1, backoff_s=0.1,
+                  cache_dir=str(tmp_path)),
+    )
+    original = recorder.complete(user("think"))
+    assert original.usage.latency_s >= 0.3  # 503, 0.1 s backoff, 0.2 s answer
+    (path,) = list(tmp_path.rglob("*.json"))
+    assert json.loads(path.read_text())["latency_s"] == original.usage.latency_s
+    replay = client_for(server, cache_dir=str(tmp_path), cache_mode="replay")
+    hit = replay.complete(user("think"))
+    assert hit.cached and server.request_count == 2
+    assert hit.usage.latency_s == original.usage.latency_s
+    assert hit.usage.cached_calls == 1 and hit.usage.cost_usd == 0.0
+    assert replay.total_usage.latency_s == original.usage.latency_s
+
+
 def test_replay_mode_misses_are_errors_and_corrupt_files_are_misses(
     server: ScriptedLLMServer, tmp_path: Path
 ) -> None:
@@ -185,7 +240,7 @@ def test_api_key_is_sent_but_never_stored(server: ScriptedLLMServer, tmp_path: P
     )
     # An error message that echoes the key is redacted.
     server.set_script(ScriptedReply(status=401, text=f"Incorrect API key provided: {FAKE_KEY}"))
-    with pytest.raises(LLMError) as info:
+    with pytest.raises(LLMRejectedError) as info:
         client.complete(user("again"))
     assert FAKE_KEY not in str(info.value)
 
@@ -193,7 +248,7 @@ def test_api_key_is_sent_but_never_stored(server: ScriptedLLMServer, tmp_path: P
 def test_missing_key_variable_is_named(server: ScriptedLLMServer, monkeypatch) -> None:
     monkeypatch.delenv("COGEXPLORE_NO_SUCH_KEY", raising=False)
     client = client_for(server, api_key_env="COGEXPLORE_NO_SUCH_KEY")
-    with pytest.raises(LLMError, match="COGEXPLORE_NO_SUCH_KEY"):
+    with pytest.raises(LLMRejectedError, match="COGEXPLORE_NO_SUCH_KEY"):
         client.complete(user("x"))
     assert server.request_count == 0
 

@@ -101,7 +101,7 @@ def generate_questions(settings: QuestionSettings, task: Task, llm: Any, prompts
         response = llm.complete(
             [{"role": "user", "content": rendered.text}], **dict(settings.question_llm_params)
         )
-    except LLMError as e:
+    except LLMError as e:  # transient only: LLMRejectedError (a rejected request) aborts the run
         return QuestionSet(
             starters + fixed,
             usage=e.usage if isinstance(e.usage, LLMUsage) else LLMUsage(),  # the time the failure cost

@@ -179,7 +179,7 @@ class VLMDescriber(Describer):
             messages = [{"role": "user", "content": [{"type": "text", "text": text}, *images]}]
             try:
                 response = self.context.llm.complete(messages, **params)
-            except LLMError as e:
+            except LLMError as e:  # transient only: LLMRejectedError aborts the run
                 answers.append("")
                 reasons.append(f"VQA question {k} failed: {e}")
                 continue

@@ -3,9 +3,12 @@
 Each decision renders ``explore.j2`` (with the model family's additions) from the selection
 context, asks the LLM, and reads the form with :mod:`.form_parser`. A reply that names no usable
 point (missing, out of range, a refusal, or optionally too close to recent choices) gets one
-corrective re-ask; if that fails too, or the LLM itself fails, a configured fallback picks the
-point and the reason is recorded in ``Decision.fallback_reason``. The selector never raises for a
-bad reply.
+corrective re-ask; if that fails too, or the LLM call fails after its retries (a transient fault),
+a configured fallback picks the point and the reason is recorded in ``Decision.fallback_reason``.
+The selector never raises for a bad reply. It does not start without a model (``llm=none``), and a
+request the provider rejects (bad key, unknown model, invalid request) raises
+:class:`~cogexplore.core.errors.LLMRejectedError` and aborts the episode: a nearest-frontier run
+must never be reported as an LLM run.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from cogexplore.core.errors import ConfigError, LLMError
+from cogexplore.core.errors import ConfigError, LLMError, PluginError
 from cogexplore.core.interfaces import PluginContext, SelectionContext, Selector
 from cogexplore.core.types import Candidate, CandidateKind, Decision, LLMUsage, Task
 from cogexplore.plugins.selector.form_parser import ParsedForm, form_grammar, parse_form
@@ -78,8 +81,20 @@ class LLMSelector(Selector):
             raise ConfigError(
                 f"selector=llm: grammar must be one of {', '.join(GRAMMAR_MODES)}, got '{self.config.grammar}'"
             )
+        if self.context.llm is None:
+            raise ConfigError(
+                "selector=llm needs a model: add llm=gpt35|haiku|local|openai_compatible "
+                "(llm=none has none; without a model every decision would be a fallback)"
+            )
         self._prompts = self.context.prompts
         self._rng = self.rng("fallback")
+
+    def record_info(self) -> dict[str, Any]:
+        """The model that chose (``provider/model``), as routed."""
+        llm = self.context.llm
+        config = getattr(llm, "config", None)
+        route = getattr(config, "route", None) if config is not None else None
+        return {"llm_model": str(route or getattr(llm, "model", "?"))}
 
     def reset(self, task: Task) -> None:
         self._rng = self.rng("fallback")
@@ -129,40 +144,39 @@ class LLMSelector(Selector):
         extras: dict[str, Any] = {"memory": [m.to_dict() for m in context.memory]}
 
         llm = self.context.llm
-        if llm is None:
-            problems.append("no_llm: no language model is configured (llm=none)")
-        else:
-            grammar = self._grammar(context, llm)
-            extras["grammar"] = grammar is not None
-            messages: list[dict[str, Any]] = [{"role": "user", "content": prompt.text}]
-            attempts = 2 if self.config.reask else 1
-            for attempt in range(attempts):
-                try:
-                    response = llm.complete(messages, grammar=grammar)
-                except LLMError as e:
-                    problems.append(f"llm_error: {e}")
-                    if isinstance(e.usage, LLMUsage):
-                        usage.add(e.usage)  # the time lost to the failed call is mission time too
-                    break
-                usage.add(response.usage)
-                replies.append(response.text)
-                parsed = self._check(parse_form(response.text, by_number), by_number, context)
-                if parsed.ok:
-                    break
-                problems.append(f"{parsed.problem}: {parsed.detail}")
-                if attempt + 1 < attempts:
-                    reask = self.prompts.render(
-                        self.config.reask_template,
-                        family=self._family(),
-                        query=context.task.query,
-                        problem=parsed.detail,
-                        valid=", ".join(str(n) for n in sorted(by_number)),
-                    )
-                    extras["reask_prompt"] = reask.text
-                    messages = messages + [
-                        {"role": "assistant", "content": response.text},
-                        {"role": "user", "content": reask.text},
-                    ]
+        if llm is None:  # only if the context was changed after construction
+            raise PluginError("selector=llm: the language model went away after construction")
+        grammar = self._grammar(context, llm)
+        extras["grammar"] = grammar is not None
+        messages: list[dict[str, Any]] = [{"role": "user", "content": prompt.text}]
+        attempts = 2 if self.config.reask else 1
+        for attempt in range(attempts):
+            try:
+                response = llm.complete(messages, grammar=grammar)
+            except LLMError as e:  # transient, after retries; LLMRejectedError propagates
+                problems.append(f"llm_error: {e}")
+                if isinstance(e.usage, LLMUsage):
+                    usage.add(e.usage)  # the time lost to the failed call is mission time too
+                break
+            usage.add(response.usage)
+            replies.append(response.text)
+            parsed = self._check(parse_form(response.text, by_number), by_number, context)
+            if parsed.ok:
+                break
+            problems.append(f"{parsed.problem}: {parsed.detail}")
+            if attempt + 1 < attempts:
+                reask = self.prompts.render(
+                    self.config.reask_template,
+                    family=self._family(),
+                    query=context.task.query,
+                    problem=parsed.detail,
+                    valid=", ".join(str(n) for n in sorted(by_number)),
+                )
+                extras["reask_prompt"] = reask.text
+                messages = messages + [
+                    {"role": "assistant", "content": response.text},
+                    {"role": "user", "content": reask.text},
+                ]
 
         extras["replies"] = [_stored(r) for r in replies]
         extras["attempts"] = len(replies)

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cogexplore.core.errors import ConfigError
+from cogexplore.core.errors import ConfigError, LLMRejectedError
 from cogexplore.core.interfaces import PluginContext, SelectionContext
 from cogexplore.core.llm import make_llm
 from cogexplore.core.prompts import PromptLibrary
@@ -19,6 +19,7 @@ from cogexplore.core.types import Candidate, CandidateKind, Decision, Descriptio
 from cogexplore.plugins.selector.form_parser import FORM_PREFIX
 from cogexplore.testing import doubles
 from cogexplore.testing.contracts import SelectorContract, sample_selection_context
+from cogexplore.testing.fault_server import FaultInjectingLLMServer
 from cogexplore.testing.llm_server import ChatRequest, ScriptedLLMServer, ScriptedReply
 
 FAKE_KEY = "sk-fake-selector-key-9f8e7d6c5b4a-NEVER-STORED"
@@ -69,12 +70,6 @@ def server():
 
 
 # -- contract ------------------------------------------------------------------------------------
-class TestLLMSelectorWithoutModel(SelectorContract):
-    """With llm=none the selector still decides (recorded fallback)."""
-
-    plugin_name = "llm"
-
-
 class TestLLMSelectorWithScriptedModel(SelectorContract):
     plugin_name = "llm"
 
@@ -171,9 +166,26 @@ def test_llm_failure_is_a_recorded_fallback(server: ScriptedLLMServer) -> None:
     assert d.raw_reply is None and d.candidate in selection_context().candidates
 
 
-def test_no_llm_is_a_recorded_fallback() -> None:
-    d = build(make_context(None)).select(selection_context())
-    assert d.fallback_reason.startswith("no_llm") and d.prompt  # the prompt is still rendered and recorded
+def test_no_llm_refuses_to_start() -> None:
+    """Without a model every decision would be a nearest-frontier fallback reported as 'llm'."""
+    with pytest.raises(ConfigError) as info:
+        build(make_context(None))
+    msg = str(info.value)
+    assert msg.startswith("selector=llm needs a model: add llm=gpt35|haiku|local|openai_compatible")
+    assert "\n" not in msg
+
+
+@pytest.mark.parametrize("fault", ["400", "401", "403", "404"])
+def test_rejected_request_aborts_instead_of_falling_back(fault: str) -> None:
+    with FaultInjectingLLMServer(faults=[fault], rate=1.0) as s:
+        sel = build(make_context(s, retries=3))
+        with pytest.raises(LLMRejectedError, match="rejected the request"):
+            sel.select(selection_context())
+        assert s.request_count == 1
+
+
+def test_record_info_names_the_model(server: ScriptedLLMServer) -> None:
+    assert build(make_context(server)).record_info() == {"llm_model": "openai/scripted"}
 
 
 def test_random_fallback_is_seeded(server: ScriptedLLMServer) -> None:
@@ -195,7 +207,8 @@ def test_fallback_skips_points_at_the_robot() -> None:
         Candidate(3, CandidateKind.FRONTIER, (5.0, 1.0, 0.0), distance=4.0),
     ]
     ctx = dataclasses.replace(sample_selection_context(), pose=pose, candidates=cands)
-    assert build(make_context(None)).select(ctx).choice == 3
+    with ScriptedLLMServer("no usable reply") as s:
+        assert build(make_context(s), reask=False).select(ctx).choice == 3
 
 
 def test_recent_choice_guard(server: ScriptedLLMServer) -> None:
@@ -284,12 +297,12 @@ def test_scripted_server_callable_sees_the_request() -> None:
     assert d.choice == 7 and len(seen) == 1
 
 
-def test_empty_candidates_is_an_error() -> None:
+def test_empty_candidates_is_an_error(server: ScriptedLLMServer) -> None:
     with pytest.raises(ValueError):
-        build(make_context(None)).select(selection_context(candidates=[]))
+        build(make_context(server)).select(selection_context(candidates=[]))
 
 
-def test_uses_fake_mapper_only_as_data() -> None:
+def test_uses_fake_mapper_only_as_data(server: ScriptedLLMServer) -> None:
     # The selector reasons over text; the mapper in the context is just carried along.
     ctx = selection_context(mapper=doubles.KnownMapMapper(), description=Description(text="A lab."))
-    assert build(make_context(None)).select(ctx).candidate in ctx.candidates
+    assert build(make_context(server)).select(ctx).candidate in ctx.candidates
