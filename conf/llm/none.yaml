@@ -1,2 +1,3 @@
-# No language model: LLM-backed plugins fall back to their offline behaviour.
+# No language model. selector=llm and describer=vlm refuse to start without one; the rest use their
+# offline behaviour (sim_vqa its fixed questions, the detector the task's labels, memory a template).
 model: null

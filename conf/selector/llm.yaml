@@ -6,7 +6,8 @@ template: explore.j2
 reask_template: explore_reask.j2
 # Ask once more, saying what was wrong, when a reply names no usable point.
 reask: true
-# Who chooses when the LLM does not: nearest (nearest new/frontier point) or random.
+# Who chooses when a reply is unusable or the call fails transiently (recorded as a fallback):
+# nearest (nearest new/frontier point) or random. A rejected request (key, model) aborts instead.
 fallback: nearest
 # Reject choices within this distance (m) of recently chosen points (0 = off, as in the paper).
 avoid_recent_radius_m: 0.0

@@ -12,7 +12,7 @@ import pytest
 from hardening_helpers import cli, compose, llm_overrides
 
 from cogexplore.core.app import run_from_config
-from cogexplore.core.errors import LLMRejectedError
+from cogexplore.core.errors import ConfigError, LLMRejectedError
 from cogexplore.core.interfaces import PluginContext
 from cogexplore.core.labels import generate_labels
 from cogexplore.core.llm import make_llm
@@ -129,3 +129,17 @@ def test_semantic_episode_records_its_similarity_backend(tmp_path: Path) -> None
     assert result["plugin_info"]["selector"] == {"similarity_backend": "all-MiniLM-L6-v2"}
     stored = json.loads((tmp_path / "run" / "result.json").read_text())
     assert stored["plugin_info"] == result["plugin_info"]
+
+
+def test_a_refused_plugin_config_closes_the_llm(monkeypatch) -> None:
+    """build_pipeline must not leave the model client (a local llama.cpp server) running when a
+    later plugin refuses its config."""
+    from cogexplore.core.llm import LLMClient
+    from cogexplore.core.pipeline import build_pipeline
+
+    closed: list[str] = []
+    monkeypatch.setattr(LLMClient, "close", lambda self: closed.append(self.model))
+    cfg = compose(llm_overrides("http://127.0.0.1:9/v1", "memory=window", "memory.length=-1"))
+    with pytest.raises(ConfigError, match="memory"):
+        build_pipeline(cfg)
+    assert closed == ["default"]
