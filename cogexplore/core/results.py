@@ -182,7 +182,11 @@ def source_fingerprint(roots: Mapping[str, Path]) -> str:
                     entries.append((f"{name}/{path.relative_to(root).as_posix()}", path))
     digest = hashlib.sha256()
     for rel, path in sorted(entries):
-        digest.update(rel.encode() + b"\0" + hashlib.sha256(path.read_bytes()).digest())
+        try:
+            content = path.read_bytes()
+        except FileNotFoundError:  # removed while we walked: no longer part of the code
+            continue
+        digest.update(rel.encode() + b"\0" + hashlib.sha256(content).digest())
     return digest.hexdigest()[:16]
 
 
