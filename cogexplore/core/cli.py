@@ -2,7 +2,9 @@
 
 Subcommands that are not Hydra overrides are dispatched here before Hydra sees the arguments:
 
-    cogexplore plugins [--check] [SLOT]   list installed plugins (imports nothing unless --check)
+    cogexplore plugins [--check] [SLOT]   list installed plugins and the config files / prompt
+                                           templates distributions ship (imports nothing unless
+                                           --check, which also checks each plugin's config file)
     cogexplore report DIR [--out OUT]      tables, box plots and replays over a sweep directory
 
 Everything else is handed to the Hydra application: ``cogexplore selector=llm task=fe2``,
@@ -17,8 +19,12 @@ import os
 import sys
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from cogexplore.core.errors import CogExploreError
+
+if TYPE_CHECKING:
+    from cogexplore.core.registry import PluginSpec
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -29,7 +35,14 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def plugins_command(argv: list[str]) -> int:
-    """List every slot's plugins: name, source distribution and (with --check) whether it loads."""
+    """List every slot's plugins: name, source distribution and (with --check) whether it loads.
+
+    The config files (``cogexplore.conf``) and prompt templates (``cogexplore.prompts``) that
+    distributions ship are listed too. ``--check`` imports each plugin, and checks that a plugin
+    which loads can also be chosen by name: that its ``<slot>/<name>.yaml`` is on the config search
+    path the ``cogexplore`` command composes from (and, for a third-party plugin, that it composes
+    and fits the plugin's ``Config``).
+    """
     from cogexplore.core.interfaces import SLOTS
     from cogexplore.core.registry import registry
 
@@ -41,6 +54,7 @@ def plugins_command(argv: list[str]) -> int:
     slots = [args.slot] if args.slot else list(SLOTS)
     rows = [("SLOT", "NAME", "DISTRIBUTION", "TARGET", "LOADS" if args.check else "")]
     failures = 0
+    composer = _ConfigChecker() if args.check else None
     for slot in slots:
         specs = registry.specs(slot)
         if not specs:
@@ -48,17 +62,127 @@ def plugins_command(argv: list[str]) -> int:
         for spec in specs:
             dist = f"{spec.distribution} {spec.version}".strip()
             status = ""
-            if args.check:
-                problem = registry.check(slot, spec.name)
+            if composer is not None:
+                problem = registry.check(slot, spec.name) or composer.problem(spec)
                 status = "yes" if problem is None else f"NO: {problem}"
                 failures += problem is not None
             rows.append((slot, spec.name, dist, spec.target, status))
+    if not args.slot:
+        for kind, name, dist, target, problem in _data_sources(check=args.check):
+            status = "" if not args.check else "yes" if problem is None else f"NO: {problem}"
+            failures += problem is not None
+            rows.append((kind, name, dist, target, status))
     widths = [max(len(r[i]) for r in rows) for i in range(4)]
     for r in rows:
         print("  ".join(c.ljust(w) for c, w in zip(r[:4], widths)) + ("  " + r[4] if r[4] else ""))
     if not args.check:
         print("\n(run 'cogexplore plugins --check' to import each plugin and report whether it loads)")
     return 1 if failures else 0
+
+
+def _data_sources(check: bool) -> list[tuple[str, str, str, str, str | None]]:
+    """(kind, name, distribution, package, problem) of every ``cogexplore.conf`` and
+    ``cogexplore.prompts`` entry point; the problem (None if fine) only when ``check``."""
+    import importlib.metadata as md
+
+    from hydra_plugins.cogexplore_searchpath.searchpath import config_sources
+
+    from cogexplore.core.prompts import ENTRY_POINT_GROUP as PROMPTS_GROUP
+
+    out: list[tuple[str, str, str, str, str | None]] = []
+    for source in config_sources():
+        problem = _package_problem(source.package, source.distribution, "config", None) if check else None
+        out.append(("conf", source.name, source.distribution, source.package, problem))
+    for ep in sorted(md.entry_points(group=PROMPTS_GROUP), key=lambda e: e.name):
+        dist = ep.dist.metadata["Name"] if getattr(ep, "dist", None) is not None else "?"
+        problem = _package_problem(ep.value, dist, "prompt templates", "templates") if check else None
+        out.append(("prompts", ep.name, dist, ep.value, problem))
+    return out
+
+
+def _package_problem(package: str, dist: str, what: str, subdir: str | None) -> str | None:
+    """Why the data package an entry point names is unusable (one line), or None."""
+    import importlib.resources
+
+    try:
+        root = importlib.resources.files(package)
+    except Exception as e:  # a third-party package may fail to import in any way
+        return f"{what} package '{package}' of {dist} cannot be imported ({type(e).__name__}: {e})"
+    if subdir is not None:
+        root = root / subdir
+        if not root.is_dir():
+            return f"{what} package '{package}' of {dist} has no {subdir}/ directory"
+    return None
+
+
+class _ConfigChecker:
+    """Answers whether a plugin can be chosen by name: composes from the command's search path."""
+
+    def __init__(self) -> None:
+        self._options: dict[str, set[str]] = {}
+        self._error: str | None = None
+
+    def _group_options(self, slot: str) -> set[str]:
+        if slot not in self._options and self._error is None:
+            try:
+                with _composition():
+                    from hydra.core.global_hydra import GlobalHydra
+
+                    loader = GlobalHydra.instance().config_loader()
+                    self._options[slot] = set(loader.get_group_options(slot))
+            except Exception as e:
+                self._error = one_line(e) if isinstance(e, _hydra_error_types()) else f"{type(e).__name__}: {e}"
+        return self._options.get(slot, set())
+
+    def problem(self, spec: PluginSpec) -> str | None:
+        """None if ``<slot>/<name>`` is composable, else the one-line reason naming the distribution."""
+        from hydra_plugins.cogexplore_searchpath.searchpath import config_sources
+
+        from cogexplore.core.registry import LOCAL_DISTRIBUTION
+
+        if spec.distribution == LOCAL_DISTRIBUTION:
+            return None  # registered in this process: chosen in code, not from a config file
+        options = self._group_options(spec.slot)
+        if self._error is not None:
+            return f"the config search path cannot be set up: {self._error}"
+        if spec.name not in options:
+            shipped = [s.package for s in config_sources() if s.distribution == spec.distribution]
+            where = (f"not in its config package {', '.join(repr(p) for p in shipped)}" if shipped
+                     else "it declares no 'cogexplore.conf' entry point")
+            return (f"loads, but {spec.distribution} ships no config file {spec.slot}/{spec.name}.yaml "
+                    f"that composition can find ({where})")
+        if spec.distribution == "cogexplore":
+            return None  # our own files: composed by the test suite
+        return self._composes(spec)
+
+    def _composes(self, spec: PluginSpec) -> str | None:
+        from hydra import compose
+        from omegaconf import OmegaConf
+
+        from cogexplore.core.errors import CogExploreError
+        from cogexplore.core.registry import registry
+
+        try:
+            with _composition():
+                cfg = compose(config_name="config", overrides=[f"{spec.slot}={spec.name}"])
+            params = OmegaConf.to_container(cfg[spec.slot], resolve=True)
+            params.pop("name", None)
+            registry.make_config(spec.slot, spec.name, params)
+        except CogExploreError as e:
+            return f"config file {spec.slot}/{spec.name}.yaml of {spec.distribution}: {e}"
+        except Exception as e:
+            reason = one_line(e) if isinstance(e, _hydra_error_types()) else f"{type(e).__name__}: {e}"
+            return f"config file {spec.slot}/{spec.name}.yaml of {spec.distribution} does not compose: {reason}"
+        return None
+
+
+def _composition():
+    """Hydra initialised on our config module, with the search path the ``cogexplore`` command uses."""
+    from hydra import initialize_config_module
+    from hydra_plugins.cogexplore_searchpath.searchpath import register_with_hydra
+
+    register_with_hydra()
+    return initialize_config_module(config_module="cogexplore.conf", version_base="1.3")
 
 
 def one_line(error: BaseException) -> str:
@@ -117,6 +241,11 @@ def main(argv: list[str] | None = None) -> int:
         from cogexplore.core import app
 
         sys.argv = [sys.argv[0] if sys.argv else "cogexplore"] + argv
+        # Plugins' config files reach the search path through our search-path plugin, which Hydra's
+        # own discovery misses in a default editable install: register it explicitly.
+        from hydra_plugins.cogexplore_searchpath.searchpath import register_with_hydra
+
+        register_with_hydra()
         # Hydra prints its errors over several lines (with a traceback for errors in the job):
         # have it raise them instead, so that they reach the user as one line below.
         os.environ["HYDRA_FULL_ERROR"] = "1"
