@@ -8,9 +8,10 @@ selection, memory compression) after ``--latency`` seconds, as a remote model wo
 first in one worker process, one after the other, then in N worker processes at once (the process
 model of ``hydra/launcher=local_parallel``). Workers are started and warmed up (imports, first
 episode) before the clock starts, so the figure is episode throughput, not interpreter start-up.
-Target: N concurrent ≥ 6× one.
+Target: N concurrent ≥ 0.75 N × one (6× for 8).
 
-Lines starting with ``RESULT`` are read by ``benchmarks/run_all.py``.
+Prints ``RESULT`` lines (``benchmarks/resultline.py``) for ``benchmarks/run_all.py``: the
+throughput ratio (target) and the fallback decisions (target 0: every request was answered).
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 os.environ.setdefault("CI", "1")
+
+from resultline import emit  # noqa: E402
 
 #: Cheap sensing, so that the figure is about waiting for the model, not ray casting on 2 cores.
 EPISODE = ["task=fe1", "env.cameras.width=64", "env.cameras.height=48", "output.topdown_png=false",
@@ -87,15 +90,18 @@ def main() -> None:
         many_wall, many = measure(args.episodes, seeds, server.url, args.decisions, out)
         requests = server.request_count
     calls = sum(r["calls"] for r in one)
-    assert [r["decisions"] for r in one] == [r["decisions"] for r in many], "the two runs did different work"
+    same_work = [r["decisions"] for r in one] == [r["decisions"] for r in many]
     print(f"== {args.episodes} LLM episodes ({args.decisions} decisions each), model latency {args.latency:.1f} s ==")
     print(f"requests per run: {calls} ({calls / args.episodes:.1f} per episode); server saw {requests} in all")
     print(f"1 at a time:  {one_wall:6.1f} s  -> {args.episodes / one_wall * 60:5.1f} episodes/min "
           f"(LLM wait {sum(r['llm_wait'] for r in one):.1f} s)")
     print(f"{args.episodes} at once:   {many_wall:6.1f} s  -> {args.episodes / many_wall * 60:5.1f} episodes/min")
     ratio = one_wall / many_wall
-    print(f"throughput ratio: {ratio:.2f}x (target >= 6x); fallbacks: {sum(r['fallbacks'] for r in one + many)}")
-    print(f"RESULT llm_concurrency_ratio {ratio:.3f}")
+    target = 0.75 * args.episodes  # 6x for the default 8 episodes
+    print(f"throughput ratio: {ratio:.2f}x (target >= {target:g}x); fallbacks: {sum(r['fallbacks'] for r in one + many)}")
+    emit("llm_concurrency_ratio", ratio, ">=", target)
+    emit("llm_concurrency_same_decisions", 1.0 if same_work else 0.0, "==", 1)  # both runs did the same work
+    emit("llm_concurrency_fallbacks", sum(r["fallbacks"] for r in one + many), "==", 0)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,10 @@
    integrate one scan, refresh the traversability view, generate candidates, plan a path to one.
 
 Run: ``python benchmarks/bench_mapping.py [--quick] [--numpy]`` (``--numpy``: without the numba kernel).
+
+Prints ``RESULT`` lines (``benchmarks/resultline.py``) for ``benchmarks/run_all.py``: voxel vs
+OctoMap and compiled vs numpy scan update, each timed side by side on the same scans (targets),
+and how well the maps agree (targets: the two voxel paths bit for bit, OctoMap nearly).
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ from cogexplore.core.types import ObjectPoint, Pose
 from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates
 from cogexplore.plugins.mapper import synthetic
 from cogexplore.plugins.mapper.voxel import VoxelMapper, _scan_kernel
+from resultline import emit
 
 OFFSET = np.array([0.037, 0.021, 0.013] * 2)  # keep surfaces off voxel boundaries
 LIDAR_Z = 0.5
@@ -61,7 +66,13 @@ def throughput(scans, quick: bool) -> None:
         f"returns {finite.size / rays:.1%}, median range {np.median(finite):.1f} m"
     )
     results = {}
+
+    class NumpyVoxelMapper(VoxelMapper):
+        use_kernel = False
+
     mappers = {"voxel": VoxelMapper}
+    if VoxelMapper.use_kernel:  # not with --numpy: both would be the numpy path
+        mappers["voxel_numpy"] = NumpyVoxelMapper
     try:
         from cogexplore.plugins.mapper.octomap import OctoMapMapper
 
@@ -70,6 +81,7 @@ def throughput(scans, quick: bool) -> None:
         print(f"octomap unavailable: {e}")
     built = {}
     for name, cls in mappers.items():
+        cls().integrate(scans[0])  # warm-up: numba compiles (or loads its cache) on the first scan
         best = float("inf")
         for _ in range(1 if quick else 2):
             m = cls()
@@ -79,9 +91,18 @@ def throughput(scans, quick: bool) -> None:
             best = min(best, time.perf_counter() - t0)
         built[name] = m
         results[name] = rays / best
-        print(f"{name:8s}: {best * 1e3 / len(scans):7.1f} ms/scan  {results[name] / 1e3:8.0f} k points/s")
+        print(f"{name:11s}: {best * 1e3 / len(scans):7.1f} ms/scan  {results[name] / 1e3:8.0f} k points/s")
+    emit("voxel_points_per_s", results["voxel"])
+    if "voxel_numpy" in results:
+        same = np.array_equal(built["voxel"]._L, built["voxel_numpy"]._L) and np.array_equal(
+            built["voxel"].traversability().cells, built["voxel_numpy"].traversability().cells)
+        print(f"ratio compiled/numpy scan update: {results['voxel'] / results['voxel_numpy']:.1f}×, "
+              f"identical maps: {'yes' if same else 'NO'}")
+        emit("voxel_compiled_vs_numpy_speedup", results["voxel"] / results["voxel_numpy"], ">=", 1.2)
+        emit("voxel_compiled_numpy_identical", 1.0 if same else 0.0, "==", 1)
     if "octomap" in results:
         print(f"ratio voxel/octomap: {results['voxel'] / results['octomap']:.1f}× (target ≥ 5×)")
+        emit("voxel_vs_octomap_speedup", results["voxel"] / results["octomap"], ">=", 5)
         a, b = built["voxel"], built["octomap"]
         ga = a.traversability()
         rng = np.random.default_rng(0)
@@ -98,6 +119,8 @@ def throughput(scans, quick: bool) -> None:
         )
         gb = b.traversability()
         print(f"2D traversability agreement: {(ga.cells == gb.cells).mean():.4f}")
+        emit("voxel_octomap_agreement_3d", float((qa[obs] == qb[obs]).mean()), ">=", 0.99)
+        emit("voxel_octomap_agreement_2d", float((ga.cells == gb.cells).mean()), ">=", 0.99)
 
 
 def decision_timing(world: np.ndarray, scans, probe_scans, quick: bool) -> None:
@@ -139,9 +162,10 @@ def decision_timing(world: np.ndarray, scans, probe_scans, quick: bool) -> None:
     print(f"decisions: {len(t_tot)}, candidates per decision (median): {statistics.median(n_cands):.0f}")
     print(
         f"median ms  integrate {med(t_int):.1f} | traversability {med(t_trav):.1f} | search {med(t_search):.1f} "
-        f"| candidates {med(t_gen):.1f} | plan {med(t_plan):.1f} | total {med(t_tot):.1f} (target ≤ 20)"
+        f"| candidates {med(t_gen):.1f} | plan {med(t_plan):.1f} | total {med(t_tot):.1f}"
     )
     print(f"           without the scan integration: {med([a - b for a, b in zip(t_tot, t_int)]):.1f}")
+    emit("decision_onboard_ms", med(t_tot))
     print(f"scan update: {'compiled (numba)' if mapper.use_kernel and _scan_kernel() else 'numpy'}")
     print("(search = the shortest-path tree from the robot, shared by the candidates and the plan)")
 

@@ -10,14 +10,17 @@ log and the result store — driven with
 * ``selector=double`` (a trivial geometric choice, no LLM): the loop's own cost;
 * ``selector=llm memory=window`` against a scripted loopback server that answers at once: the
   CogExplore path. The time spent inside ``LLMClient.complete`` (the LLM wait, measured by the
-  client) is subtracted; what remains is reported per decision (target ≤ 20 ms);
+  client) is subtracted; what remains is reported per decision ;
 * the same, replayed from the response cache (no HTTP at all).
 
 Episode real-time factor: whole episodes of the real pipeline (simulator, voxel mapper, gbplanner,
-simulated detector and VQA describer) with a non-LLM selector: simulated seconds per wall second
-(target ≥ 1000×).
+simulated detector and VQA describer) with a non-LLM selector: simulated seconds per wall second,
+and wall time per decision.
 
-Lines starting with ``RESULT`` are read by ``benchmarks/run_all.py``.
+Prints ``RESULT`` lines (``benchmarks/resultline.py``) for ``benchmarks/run_all.py``. The target
+is a ratio of two things timed in the same run: the framework overhead of an LLM decision over the
+wall time of one decision of the real pipeline (its sensing, mapping, planning and perception),
+so that a slower or busier machine moves both alike. The absolute figures are reported alone.
 """
 
 from __future__ import annotations
@@ -29,6 +32,8 @@ import time
 from pathlib import Path
 
 os.environ.setdefault("CI", "1")  # no progress bars
+
+from resultline import emit  # noqa: E402
 
 
 def double_cfg(**overrides):
@@ -92,20 +97,21 @@ def overhead(decisions: int, episodes: int) -> dict[str, float]:
         run_double_episodes(root / "record", episodes, decisions, **llm_slots)  # fills the cache
     (root / "replay").mkdir()
     replay = {**llm_slots, "llm": {**llm, "cache_mode": "replay"}}
-    wall2, wait2, n2 = run_double_episodes(root / "replay", episodes, decisions, **replay)
+    wall2, _, n2 = run_double_episodes(root / "replay", episodes, decisions, **replay)
     out.update(
         llm_total_ms=wall1 / n1 * 1e3,
         llm_wait_ms=wait1 / n1 * 1e3,
         llm_overhead_ms=(wall1 - wait1) / n1 * 1e3,
         llm_decisions=n1,
         llm_requests_per_decision=requests / max(1, n1),
-        replay_ms=(wall2 - wait2) / n2 * 1e3,
+        # No model is waited for in a replay; the latency its result reports is the recorded one.
+        replay_ms=wall2 / n2 * 1e3,
     )
     return out
 
 
-def episode_rtf(tasks: list[str], selector: str) -> tuple[float, float, int]:
-    """(sim s, wall s, episodes) of whole real-pipeline episodes."""
+def episode_rtf(tasks: list[str], selector: str) -> tuple[float, float, int, int]:
+    """(sim s, wall s, episodes, decisions) of whole real-pipeline episodes."""
     from hydra import compose, initialize_config_module
     from hydra.core.global_hydra import GlobalHydra
 
@@ -113,6 +119,7 @@ def episode_rtf(tasks: list[str], selector: str) -> tuple[float, float, int]:
 
     root = Path(tempfile.mkdtemp(prefix="cogexplore_rtf_"))
     sim = wall = 0.0
+    decisions = 0
     for task in tasks:
         GlobalHydra.instance().clear()
         with initialize_config_module(config_module="cogexplore.conf", version_base="1.3"):
@@ -122,7 +129,8 @@ def episode_rtf(tasks: list[str], selector: str) -> tuple[float, float, int]:
         result = run_from_config(cfg, root / task)
         wall += time.perf_counter() - t0
         sim += float(result["sim_time_s"])
-    return sim, wall, len(tasks)
+        decisions += int(result["decisions"])
+    return sim, wall, len(tasks), decisions
 
 
 def main() -> None:
@@ -138,16 +146,22 @@ def main() -> None:
     print(f"selector=double, no LLM:            {o['plain_ms']:7.2f} ms/decision ({o['plain_decisions']} decisions)")
     print(f"selector=llm memory=window:         {o['llm_total_ms']:7.2f} ms/decision, of which LLM wait "
           f"{o['llm_wait_ms']:.2f} ms ({o['llm_requests_per_decision']:.1f} requests/decision)")
-    print(f"  excluding the LLM wait:           {o['llm_overhead_ms']:7.2f} ms/decision (target <= 20 ms)")
+    print(f"  excluding the LLM wait:           {o['llm_overhead_ms']:7.2f} ms/decision")
     print(f"  replayed from the response cache: {o['replay_ms']:7.2f} ms/decision")
-    print(f"RESULT overhead_ms {o['llm_overhead_ms']:.3f}")
-    print(f"RESULT overhead_plain_ms {o['plain_ms']:.3f}")
-    print(f"RESULT overhead_replay_ms {o['replay_ms']:.3f}")
 
-    sim, wall, n = episode_rtf(args.rtf_tasks, args.rtf_selector)
+    sim, wall, n, decisions = episode_rtf(args.rtf_tasks, args.rtf_selector)
+    real_ms = wall / max(1, decisions) * 1e3
+    share = o["llm_overhead_ms"] / real_ms
     print("== episode real-time factor (real pipeline, selector=" + args.rtf_selector + ") ==")
     print(f"{n} episodes ({', '.join(args.rtf_tasks)}): {sim:.0f} sim s in {wall:.1f} wall s -> {sim / wall:.0f}x real time")
-    print(f"RESULT episode_rtf {sim / wall:.1f}")
+    print(f"{decisions} decisions: {real_ms:.1f} ms of real pipeline per decision; the LLM path's framework "
+          f"overhead is {share:.3f} of that (target <= 0.1)")
+    emit("overhead_vs_real_decision", share, "<=", 0.1)
+    emit("overhead_ms", o["llm_overhead_ms"])
+    emit("overhead_plain_ms", o["plain_ms"])
+    emit("overhead_replay_ms", o["replay_ms"])
+    emit("real_decision_ms", real_ms)
+    emit("episode_rtf", sim / wall)
 
 
 if __name__ == "__main__":

@@ -9,6 +9,10 @@ preparation shades it), so that detection and description are timed on ready fra
 on lazy frames.
 
     python benchmarks/bench_perception.py [--steps 40] [--repeats 3]
+
+Prints ``RESULT`` lines (``benchmarks/resultline.py``) for ``benchmarks/run_all.py``: that the
+observations came from the simulator (target), and how the cost of detection + description grows
+with 4× the pixels, both resolutions timed in the same run (target: no worse than linear).
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ import yaml
 from cogexplore.core.interfaces import PluginContext
 from cogexplore.core.registry import registry
 from cogexplore.core.types import Observation, Pose, Task
+from resultline import emit
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -137,9 +142,10 @@ def main() -> None:
     args = parser.parse_args()
     task = _task()
     print(f"task {task.name}: labels {task.labels}; 3 cameras (front, left, right)")
-    means = {}
+    means, sources = {}, []
     for w, h in [(160, 120), (320, 240)]:
         obs, obs_ms, source = sim_observations(task, args.steps, w, h)
+        sources.append(source)
         times = time_steps(obs, task, args.repeats)
         vlm_ms = time_vlm_images(obs)
         means[(w, h)] = statistics.fmean(times["step"])
@@ -151,6 +157,10 @@ def main() -> None:
         print(f"  {'vlm images':16s} mean {vlm_ms:7.2f} ms (tile + PNG + base64, no model call)")
         print(f"  perception / observe ratio: {means[(w, h)] / max(obs_ms, 1e-9):.2f}")
     print(f"\nratio 320x240 / 160x120 detect+describe: {means[(320, 240)] / means[(160, 120)]:.2f}")
+    emit("perception_ms_160x120", means[(160, 120)])
+    emit("perception_ms_320x240", means[(320, 240)])
+    emit("perception_on_simulator", float(all(s.startswith("env=sim") for s in sources)), "==", 1)
+    emit("perception_320x240_vs_160x120_cost", means[(320, 240)] / means[(160, 120)], "<=", 4)
 
 
 if __name__ == "__main__":

@@ -14,6 +14,9 @@ run:
 * the whole observation + detection, and the real-time factor of the run.
 
     python benchmarks/bench_sim.py [--task fe2] [--repeat 3] [--threads 1]
+
+Prints ``RESULT`` lines (``benchmarks/resultline.py``) for ``benchmarks/run_all.py``: the fast
+path's speed-up over the full render (targets) and that it detects exactly the same (target).
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from cogexplore.core.types import Observation, Pose
 from cogexplore.plugins.detector.sim import SimDetector
 from cogexplore.plugins.env.sim import SimEnvironment, load_task_file, sensors, world as sim_world
 from cogexplore.plugins.env.sim.sensors import render_cameras, scan_lidar
+from resultline import emit
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -144,6 +148,12 @@ def main() -> None:
           f"{sim_s / (obs_fast_ms * n / 1000):9.0f}x")
     print(f"identical detections, fast vs full: {'yes' if same else 'NO'} "
           f"({sum(len(o) for o in out_fast[:n])} detections)")
+    emit("sim_fast_path_identical_detections", 1.0 if same else 0.0, "==", 1)
+    emit("sim_detector_fast_vs_full_speedup", det_full_ms / det_fast_ms, ">=", 4)
+    emit("sim_observe_fast_vs_full_speedup", obs_full_ms / obs_fast_ms, ">=", 2)
+    emit("sim_observe_ms", obs_fast_ms)
+    emit("sim_lidar_ms", lidar_ms)
+    emit("sim_rtf", sim_s / (obs_fast_ms * n / 1000))
 
 
 if __name__ == "__main__":
