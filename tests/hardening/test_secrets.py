@@ -16,11 +16,13 @@ FAKE_KEY = "sk-test-FAKE-9f3b7c1d2e4a6b8c0d1e2f3a4b5c6d7e"
 
 def echoing_model(request: ChatRequest) -> ScriptedReply | str:
     """A cooperative model that, like some providers, quotes the key back in an error, once per
-    episode (the first selection request)."""
+    episode (the first selection request), with status ``echoing_model.status``: a transient 500
+    (recorded in the decision log, the episode goes on) or a 401 (the run aborts with one line)."""
     auth = request.headers.get("authorization", "")
     if request_kind(request) == "selection" and echoing_model.echo_next:
         echoing_model.echo_next = False
-        return ScriptedReply(status=401, text=f"Incorrect API key provided: {auth.removeprefix('Bearer ')}")
+        text = f"Incorrect API key provided: {auth.removeprefix('Bearer ')}"
+        return ScriptedReply(status=echoing_model.status, text=text)
     return cooperative_answer(request)
 
 
@@ -35,15 +37,19 @@ def test_the_key_is_used_but_never_written(tmp_path: Path) -> None:
         llm = ["selector=llm", "llm=openai_compatible", f"llm.api_base={server.url}", "llm.api_key_env=OPENAI_API_KEY",
                f"llm.cache_dir={cache}", "llm.retries=0", "loop.max_decisions=3", "output.topdown_png=false"]
         env = {"OPENAI_API_KEY": FAKE_KEY}
-        echoing_model.echo_next = True
+        echoing_model.echo_next, echoing_model.status = True, 500
         one = cli(*llm, f"hydra.run.dir={tmp_path / 'run'}", env=env, cwd=tmp_path)
         assert one.returncode == 0, one.stderr
         echoing_model.echo_next = True
         two = cli("-m", *llm, "seed=0,1", f"hydra.sweep.dir={tmp_path / 'sweep'}", env=env, cwd=tmp_path)
         assert two.returncode == 0, two.stderr
+        # A rejected key stops the run; its one-line error quotes the server without the key.
+        echoing_model.echo_next, echoing_model.status = True, 401
+        three = cli(*llm, "seed=2", f"hydra.run.dir={tmp_path / 'rejected'}", env=env, cwd=tmp_path)
+        assert three.returncode != 0 and "Incorrect API key provided: ***" in three.stderr, three.stderr
         # The key was really sent (so the checks below can fail) ...
         assert any(r.headers.get("authorization") == f"Bearer {FAKE_KEY}" for r in server.chat_requests)
-    files = files_under(tmp_path / "run", tmp_path / "sweep", cache)
+    files = files_under(tmp_path / "run", tmp_path / "sweep", tmp_path / "rejected", cache)
     assert len(files) > 10 and any(p.suffix == ".jsonl" for p in files) and any(cache.rglob("*.json"))
     # ... the server quoted it back in an error the decision log records ...
     logs = "".join(p.read_text() for p in files if p.name == "decisions.jsonl")
@@ -52,7 +58,7 @@ def test_the_key_is_used_but_never_written(tmp_path: Path) -> None:
     for p in files:
         assert FAKE_KEY.encode() not in p.read_bytes(), p
         assert b"sk-test-FAKE" not in p.read_bytes(), p
-    for proc in (one, two):
+    for proc in (one, two, three):
         assert FAKE_KEY not in proc.stdout + proc.stderr
     # Neither the resolved config nor the result names anything but the variable.
     config = (tmp_path / "run" / ".hydra" / "config.yaml").read_text()
