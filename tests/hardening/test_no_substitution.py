@@ -143,3 +143,19 @@ def test_a_refused_plugin_config_closes_the_llm(monkeypatch) -> None:
     with pytest.raises(ConfigError, match="memory"):
         build_pipeline(cfg)
     assert closed == ["default"]
+
+
+def test_cached_replay_reproduces_the_charged_clock(tmp_path: Path) -> None:
+    """With charge_llm_latency, a replay charges each cached reply the latency recorded with it,
+    so the mission clock (and every timestamp in the log) retraces the original episode."""
+    cache = tmp_path / "cache"
+    timed = [*SHORT, "charge_llm_latency=true", f"llm.cache_dir={cache}", "loop.max_decisions=2"]
+    with FaultInjectingLLMServer(faults=["slow"], rate=1.0, slow_s=0.1) as s:
+        url = s.url
+        recorded = run_from_config(compose(llm_overrides(url, *timed)), tmp_path / "record")
+    replay = compose(llm_overrides(url, *timed, "llm.cache_mode=replay"))  # the server is gone
+    replayed = run_from_config(replay, tmp_path / "replay")
+    assert replayed["llm"]["cached_calls"] == recorded["llm"]["calls"] > 0
+    assert replayed["llm"]["latency_s"] == recorded["llm"]["latency_s"] >= 0.1 * recorded["llm"]["calls"]
+    assert replayed["sim_time_s"] == recorded["sim_time_s"]
+    assert replayed["trajectory"] == recorded["trajectory"]
