@@ -156,7 +156,7 @@ def test_labels_from_a_scripted_openai_compatible_server(prompts):
     from cogexplore.testing.llm_server import ScriptedLLMServer, ScriptedReply
 
     with ScriptedLLMServer(
-        ['["fire extinguisher", "red bin", "exit sign"]', ScriptedReply(status=400, text="bad")]
+        ['["fire extinguisher", "red bin", "exit sign"]', ScriptedReply(status=500, text="bad")]
     ) as server:
         llm = make_llm({"model": "scripted", "provider": "openai", "api_base": server.url, "retries": 0})
         r = generate_labels(TASK, "An office hallway with a red sign.", llm, prompts)
