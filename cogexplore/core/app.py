@@ -94,6 +94,11 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
         progress.close()
         decisions.close()
         pipeline.close()
+    # regret_m is scored once the episode ended (no ground truth in the loop): rewrite the log with it.
+    scored = DecisionLog(run_dir / "decisions.jsonl", save_prompts=bool(output.get("save_prompts", True)))
+    for record in episode.decisions:
+        scored.write(record)
+    scored.close()
     result = episode.result.to_dict()
     result.update(plugins=dict(pipeline.names), key=key, config_key=config_key(resolved), code=code,
                   run_dir=str(run_dir), config=resolved)

@@ -115,6 +115,50 @@ class GroundTruth(abc.ABC):
     def is_success(self, pose: Pose) -> bool:
         """True when the robot at ``pose`` has found the target (within radius, line of sight)."""
 
+    #: Spacing (m) of the samples the default :meth:`first_success_along` checks.
+    success_step_m: ClassVar[float] = 0.05
+
+    def first_success_along(self, path: np.ndarray) -> float | None:
+        """Distance along ``path`` (K, 3), measured in xy from its first point, of the first point
+        inside the success region, or None if the path never enters it. A one-point path asks about
+        that point alone (0.0 or None).
+
+        The loop calls this, and nothing else of the ground truth, while the episode runs: on the
+        stretch the robot is about to drive, so it can stop exactly where the target is reached
+        without the sensing schedule knowing where the goal is.
+
+        The default checks :meth:`is_success` every ``success_step_m`` metres (heading along the
+        path) and refines the first hit by bisection; implementations may answer exactly.
+        """
+        pts = np.atleast_2d(np.asarray(path, dtype=float))
+        if pts.shape[1] == 2:
+            pts = np.hstack([pts, np.zeros((len(pts), 1))])
+        seg = np.linalg.norm(np.diff(pts[:, :2], axis=0), axis=1)
+        cum = np.concatenate([[0.0], np.cumsum(seg)])
+
+        def pose_at(s: float) -> Pose:
+            if len(pts) == 1:
+                return Pose(*(float(v) for v in pts[0, :3]))
+            k = min(int(np.searchsorted(cum, s, side="right")) - 1, len(seg) - 1)
+            f = 0.0 if seg[k] <= 0 else (s - cum[k]) / seg[k]
+            p = pts[k] + f * (pts[k + 1] - pts[k])
+            d = pts[k + 1, :2] - pts[k, :2]
+            return Pose(float(p[0]), float(p[1]), float(p[2]), float(np.arctan2(d[1], d[0])))
+
+        step = max(1e-3, float(self.success_step_m))
+        previous = None
+        for s in np.append(np.arange(0.0, cum[-1], step), cum[-1]):
+            if self.is_success(pose_at(float(s))):
+                if previous is None:
+                    return float(s)
+                lo, hi = previous, float(s)
+                while hi - lo > 1e-3:
+                    mid = (lo + hi) / 2
+                    lo, hi = (lo, mid) if self.is_success(pose_at(mid)) else (mid, hi)
+                return hi
+            previous = float(s)
+        return None
+
 
 class EnvironmentBackend(Plugin):
     """A world the robot explores: a simulator or a bridge to a real robot."""

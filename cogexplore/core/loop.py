@@ -6,8 +6,11 @@
     → until the target is found or the mission clock runs out.
 
 Core owns the loop, the mission clock and the metrics; plugins are strategies that receive data
-and return data. Ground truth is read here only to stop a successful episode and to score it —
-never handed to a strategy, except to a selector that declares ``requires_ground_truth``.
+and return data. While the episode runs, the loop asks the ground truth one thing only: where the
+stretch about to be driven enters the success region (``GroundTruth.first_success_along``), so a
+successful episode stops exactly there. Everything else it knows (distances, the target's place)
+scores the episode after it ended. Ground truth is never handed to a strategy, except to a selector
+that declares ``requires_ground_truth``; only such a selector may hand the loop its own path.
 """
 
 from __future__ import annotations
@@ -39,8 +42,6 @@ from cogexplore.core.types import (
 
 #: Consecutive decisions whose waypoint could not be reached before the episode counts as stuck.
 MAX_FAILED_LEGS = 8
-#: The shortest motion between two sensing steps.
-MIN_CHUNK_M = 0.05
 #: A leg that ends blocked after less than this much motion counts as a failed leg.
 MIN_PROGRESS_M = 0.1
 #: Waypoints the robot failed to reach are withheld from the selector for this many decisions...
@@ -104,6 +105,8 @@ class _Run:
         self.interrupted_tracks: set[int] = set()
         self.interrupts_to_false_tracks = 0
         self.label_fallback: str | None = None
+        #: (record, robot xyz, chosen xyz, planned length) of each driven decision, scored at the end.
+        self.to_score: list[tuple[dict[str, Any], np.ndarray, np.ndarray, float]] = []
 
     # -- sensing ---------------------------------------------------------------------------------
     def sense(self, obs: Observation) -> None:
@@ -112,8 +115,6 @@ class _Run:
         if obs.lidar is not None:
             self.p.mapper.integrate(obs.lidar)
         self.p.detector.detect(obs, self.labels)
-        if self.gt.is_success(obs.pose):
-            self.success = True
 
     def charge(self, usage: LLMUsage) -> None:
         self.usage.add(usage)
@@ -140,17 +141,21 @@ class _Run:
         leg = 0.0
         heading_to_track: int | None = None if interruptible else -1
         while path.shape[0] >= 2 and not self.success and not self.clock.expired:
-            # No path into the success region is shorter than its geodesic distance, so sensing no
-            # later than that catches the moment the target is reached instead of overshooting it.
-            to_goal = self.gt.geodesic_distance(self.obs.pose.xyz)
-            chunk = min(self.loop.sense_every_m, max(MIN_CHUNK_M, to_goal + 0.01))
-            move = self.p.env.move_along(path, chunk)
+            chunk = self.loop.sense_every_m
+            # Success is looked for along the stretch about to be driven, and the motion stops where
+            # it is first reached; the sensing schedule itself never depends on the goal.
+            reach = self.gt.first_success_along(_prefix(path, chunk))
+            move = self.p.env.move_along(path, chunk if reach is None else reach)
             self.travelled_m += move.distance_m
             leg += move.distance_m
             self.clock.advance(move.elapsed_s)
-            self.sense(move.observation)
-            if self.success:
+            if reach is not None and not move.blocked and move.distance_m >= reach - 1e-6:
+                self.success = True
+                # The episode ends here: the final pose is recorded, nothing senses it.
+                self.obs = move.observation
+                self.trajectory.append(move.observation.pose.xyz)
                 break
+            self.sense(move.observation)
             if move.blocked:
                 record["events"].append({"event": "blocked", "time_s": round(self.clock.time_s, 2)})
                 break
@@ -190,10 +195,10 @@ class _Run:
         p.selector.reset(self.task)
         first = p.env.reset(self.task)
         self.gt: GroundTruth = p.env.ground_truth()
-        start_xyz = first.pose.xyz
-        initial_distance = self.gt.geodesic_distance(start_xyz)
         self.interrupt: str | None = None
         self.sense(first)
+        if self.gt.first_success_along(first.pose.xyz[None, :]) is not None:
+            self.success = True
 
         description: Description | None = None
         failed_legs = 0
@@ -226,7 +231,7 @@ class _Run:
                 ground_truth=self.gt if p.selector.requires_ground_truth else None,
             )
             decision = p.selector.select(context)
-            _check_decision(decision, candidates, p.selector)
+            _check_decision(decision, candidates, p.selector, p.names.get("selector"))
             self.charge(decision.usage)
             if decision.fallback_reason:
                 self.fallbacks += 1
@@ -243,7 +248,8 @@ class _Run:
                 record["events"].append({"event": "unreachable"})
             else:
                 record["planned_m"] = round(path_length(path), 3)
-                record["regret_m"] = self.regret(path, decision.candidate)
+                self.to_score.append((record, self.obs.pose.xyz, np.asarray(decision.candidate.xyz, dtype=float),
+                                      path_length(path)))
                 # A selector that supplies its own complete path (the oracle) is not interrupted.
                 driven = self.drive(path, record, interruptible=decision.path is None)
             if driven < MIN_PROGRESS_M and not self.success:
@@ -259,7 +265,7 @@ class _Run:
                 failure_cause = "stuck (waypoints unreachable)"
                 break
 
-        return self.finish(step, initial_distance, failure_cause, wall0)
+        return self.finish(step, failure_cause, wall0)
 
     def record_memory(self, decision: Decision, context: SelectionContext) -> Any:
         """Let the memory keep the decision, charging whatever LLM calls it made (compression)."""
@@ -283,13 +289,13 @@ class _Run:
         self.labels = list(result.labels)
         self.label_fallback = result.fallback_reason
 
-    def regret(self, path: np.ndarray, chosen: Candidate) -> float | None:
-        """Extra geodesic distance the choice implies versus the oracle's (evaluation only)."""
-        here = self.gt.geodesic_distance(self.obs.pose.xyz)
-        there = self.gt.geodesic_distance(np.asarray(chosen.xyz))
-        if not (math.isfinite(here) and math.isfinite(there)):
+    def regret(self, here: np.ndarray, chosen: np.ndarray, planned_m: float) -> float | None:
+        """Extra geodesic distance a choice implied versus the oracle's (scoring, after the episode)."""
+        d_here = self.gt.geodesic_distance(here)
+        d_there = self.gt.geodesic_distance(chosen)
+        if not (math.isfinite(d_here) and math.isfinite(d_there)):
             return None
-        return round(path_length(path) + there - here, 3)
+        return round(planned_m + d_there - d_here, 3)
 
     def decision_record(self, step: int, context: SelectionContext, decision: Decision, memory_entry: Any) -> dict[str, Any]:
         d = decision
@@ -327,8 +333,12 @@ class _Run:
         if self.on_decision is not None:
             self.on_decision(record)
 
-    def finish(self, decisions: int, initial_distance: float, failure_cause: str | None, wall0: float) -> Episode:
+    def finish(self, decisions: int, failure_cause: str | None, wall0: float) -> Episode:
+        """Score the episode that just ended: the ground truth's distances are read from here on."""
         traj = np.array(self.trajectory)
+        for record, here, chosen, planned_m in self.to_score:
+            record["regret_m"] = self.regret(here, chosen, planned_m)
+        initial_distance = self.gt.geodesic_distance(self.trajectory[0])
         final_distance = self.gt.geodesic_distance(self.obs.pose.xyz)
         direct = self.gt.direct_path_m
         timeout = not self.success and self.clock.expired
@@ -360,8 +370,11 @@ class _Run:
 
     def classify_failure(self, timeout: bool, decisions: int) -> str:
         target = self.gt.target_xyz
+        # Only tracks of the target's own label count: a chair detected next to it is not a sighting.
+        target_labels = {self.task.target.strip().lower(), self.labels[0].strip().lower()}
         saw_target = any(
-            float(np.linalg.norm(t.xyz[:2] - target[:2])) < 2.0 for t in self.p.detector.object_points()
+            t.label.strip().lower() in target_labels and float(np.linalg.norm(t.xyz[:2] - target[:2])) < 2.0
+            for t in self.p.detector.object_points()
         )
         if self.interrupts_to_false_tracks >= 3:
             return "false-positive loop"
@@ -378,17 +391,43 @@ def run_episode(
     *,
     time_limit_s: float = 2700.0,
     loop: LoopConfig | None = None,
-    charge_llm_latency: bool = False,
+    charge_llm_latency: bool | None = None,
     on_decision: DecisionCallback | None = None,
 ) -> Episode:
-    """Run one episode of ``task`` with ``pipeline``; ``on_decision`` sees each decision record."""
-    return _Run(pipeline, task, time_limit_s, loop or LoopConfig(), charge_llm_latency, on_decision).run()
+    """Run one episode of ``task`` with ``pipeline``; ``on_decision`` sees each decision record.
+
+    ``charge_llm_latency``: True/False, or None (``auto``) for "charge when a model is in use"
+    (:func:`uses_model`). Records reach ``on_decision`` as decisions finish; their ``regret_m``
+    is scored once the episode ended and is in the returned :attr:`Episode.decisions`.
+    """
+    charge = uses_model(pipeline) if charge_llm_latency is None else bool(charge_llm_latency)
+    return _Run(pipeline, task, time_limit_s, loop or LoopConfig(), charge, on_decision).run()
 
 
-def _check_decision(decision: Decision, candidates: list[Candidate], selector: Any) -> None:
-    if decision.path is None and decision.candidate not in candidates:
+def uses_model(pipeline: Pipeline) -> bool:
+    """Whether the episode's choices wait on a model: the run has an LLM client (selector, describer,
+    label generation and memory compression all use it), or the selector, describer or memory
+    declares ``uses_model = True`` (a plugin bringing its own model)."""
+    if pipeline.context.llm is not None:
+        return True
+    return any(bool(getattr(plugin, "uses_model", False))
+               for plugin in (pipeline.selector, pipeline.describer, pipeline.memory))
+
+
+def _check_decision(decision: Decision, candidates: list[Candidate], selector: Any, name: str | None = None) -> None:
+    who = f"selector {name or type(selector).__name__} ({type(selector).__name__})"
+    if decision.path is not None:
+        # A path of its own bypasses every candidate check: only a reference that reads the ground
+        # truth (the oracle) may hand one over.
+        if not getattr(selector, "requires_ground_truth", False):
+            raise PluginError(
+                f"{who} returned its own path (Decision.path), which only a selector declaring "
+                f"requires_ground_truth may do; return a candidate instead"
+            )
+        return
+    if decision.candidate not in candidates:
         raise PluginError(
-            f"selector {type(selector).__name__} returned a candidate that is not in the list it was given "
+            f"{who} returned a candidate that is not in the list it was given "
             f"(number {decision.candidate.number})"
         )
 
@@ -430,6 +469,17 @@ def _from_here(path: np.ndarray, here: np.ndarray, snap_m: float = 0.5) -> np.nd
         p[0] = start
         return p
     return np.vstack([start, p])
+
+
+def _prefix(path: np.ndarray, length_m: float) -> np.ndarray:
+    """The first ``length_m`` of ``path`` (xy length), ending exactly there."""
+    seg = np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    if length_m >= cum[-1]:
+        return path
+    k = int(np.searchsorted(cum, length_m, side="right")) - 1
+    f = 0.0 if seg[k] <= 0 else (length_m - cum[k]) / seg[k]
+    return np.vstack([path[: k + 1], path[k] + f * (path[k + 1] - path[k])])
 
 
 def _remaining(path: np.ndarray, here: np.ndarray, travelled_m: float) -> np.ndarray:

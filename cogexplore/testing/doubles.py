@@ -7,7 +7,9 @@ never appear as a user-facing plugin. Register them in a private :class:`Registr
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -31,6 +33,7 @@ from cogexplore.core.types import (
     Description,
     Detection,
     LidarScan,
+    LLMUsage,
     MemoryEntry,
     MoveResult,
     ObjectPoint,
@@ -97,6 +100,63 @@ class GridGroundTruth(GroundTruth):
 
     def is_success(self, pose: Pose) -> bool:
         return float(np.linalg.norm(pose.xy - self.target[:2])) <= self.radius
+
+    def first_success_along(self, path: np.ndarray) -> float | None:
+        """Exact: where the polyline first enters the success disc around the target."""
+        pts = np.atleast_2d(np.asarray(path, dtype=float))[:, :2]
+        c, r = self.target[:2], self.radius
+        if float(np.linalg.norm(pts[0] - c)) <= r:
+            return 0.0
+        done = 0.0
+        for a, b in zip(pts[:-1], pts[1:]):
+            d = b - a
+            length = float(np.linalg.norm(d))
+            if length > 0:
+                # |a + t d - c|^2 = r^2, smallest root t in [0, 1]
+                f = a - c
+                qa, qb, qc = float(d @ d), 2.0 * float(f @ d), float(f @ f) - r * r
+                disc = qb * qb - 4 * qa * qc
+                if disc >= 0:
+                    t = (-qb - np.sqrt(disc)) / (2 * qa)
+                    if 0.0 <= t <= 1.0:
+                        return done + t * length
+            done += length
+        return None
+
+
+class RecordingGroundTruth(GroundTruth):
+    """Wraps a ground truth and appends the name of every member used to ``log`` (shared, so a
+    test can interleave its own markers, e.g. when the environment moves or the selector runs)."""
+
+    def __init__(self, inner: GroundTruth, log: list[str] | None = None) -> None:
+        self.inner = inner
+        self.log: list[str] = log if log is not None else []
+
+    @property
+    def target_xyz(self) -> np.ndarray:
+        self.log.append("target_xyz")
+        return self.inner.target_xyz
+
+    @property
+    def direct_path_m(self) -> float:
+        self.log.append("direct_path_m")
+        return self.inner.direct_path_m
+
+    def geodesic_distance(self, xyz: np.ndarray) -> float:
+        self.log.append("geodesic_distance")
+        return self.inner.geodesic_distance(xyz)
+
+    def shortest_path(self, xyz: np.ndarray) -> np.ndarray | None:
+        self.log.append("shortest_path")
+        return self.inner.shortest_path(xyz)
+
+    def is_success(self, pose: Pose) -> bool:
+        self.log.append("is_success")
+        return self.inner.is_success(pose)
+
+    def first_success_along(self, path: np.ndarray) -> float | None:
+        self.log.append("first_success_along")
+        return self.inner.first_success_along(path)
 
 
 class GridWorldEnv(EnvironmentBackend):
@@ -223,6 +283,45 @@ class ProximityDetector(Detector):
         return list(self.tracks)
 
 
+@dataclass
+class PlantedDetectorConfig:
+    """Settings of the planted-track detector double."""
+
+    #: (x, y) of each planted track; the robot sees one when within ``range_m`` of it.
+    points: list[list[float]] = field(default_factory=lambda: [[5.0, 8.0]])
+    #: Label of the tracks; "" = the goal label (``labels[0]``), i.e. false positives of the target.
+    label: str = ""
+    range_m: float = 4.0
+    confidence: float = 0.9
+
+
+class PlantedDetector(Detector):
+    """Reports a track at each planted point once the robot comes within ``range_m`` of it (line of
+    sight ignored): false positives of the target, or, with ``label``, another object."""
+
+    Config = PlantedDetectorConfig
+
+    def reset(self) -> None:
+        self.tracks: dict[int, ObjectPoint] = {}
+
+    def detect(self, observation: Observation, labels: list[str]) -> list[Detection]:
+        label = self.config.label or (labels[0] if labels else "")
+        out = []
+        for i, (x, y) in enumerate(self.config.points):
+            xyz = np.array([float(x), float(y), 0.5])
+            if not label or np.linalg.norm(observation.pose.xy - xyz[:2]) > self.config.range_m:
+                continue
+            if i in self.tracks:
+                self.tracks[i].observations += 1
+            else:
+                self.tracks[i] = ObjectPoint(i, label, xyz, self.config.confidence)
+            out.append(Detection(label, self.config.confidence, "front", (0, 0, 1, 1), xyz=xyz.copy()))
+        return out
+
+    def object_points(self) -> list[ObjectPoint]:
+        return list(self.tracks.values())
+
+
 class FixedDescriber(Describer):
     def describe(self, observation: Observation, task: Task) -> Description:
         return Description(text=f"An office setting; the robot is at ({observation.pose.x:.1f}, {observation.pose.y:.1f}).")
@@ -253,13 +352,54 @@ class ListMemory(Memory):
         self.entries: list[MemoryEntry] = []
 
     def record(self, decision: Decision, context: SelectionContext) -> MemoryEntry:
-        entry = MemoryEntry(context.step, context.time_s, tuple(context.pose.xyz), decision.candidate.xyz,
-                            decision.justification)
+        summary = f"{context.interrupt} {decision.justification}" if context.interrupt else decision.justification
+        entry = MemoryEntry(context.step, context.time_s, tuple(context.pose.xyz), decision.candidate.xyz, summary)
         self.entries = (self.entries + [entry])[-self.config.length :]
         return entry
 
     def recall(self) -> list[MemoryEntry]:
         return list(self.entries)
+
+
+@dataclass
+class _Reply:
+    text: str
+    usage: LLMUsage
+    cached: bool = False
+    model: str = "scripted"
+    faults: list[dict[str, Any]] = field(default_factory=list)
+
+
+class ScriptedLLMClient:
+    """An in-process stand-in for :class:`cogexplore.core.llm.LLMClient` (no server, no network).
+
+    ``answer(prompt_text) -> reply text`` answers each call; every prompt is kept in ``prompts``
+    and every call costs ``latency_s`` of reported latency.
+    """
+
+    family = "default"
+    supports_grammar = False
+
+    def __init__(self, answer: Callable[[str], str], latency_s: float = 0.0) -> None:
+        self.answer = answer
+        self.latency_s = latency_s
+        self.prompts: list[str] = []
+        self.total_usage = LLMUsage()
+
+    def complete(self, messages: list[dict[str, Any]], **params: Any) -> _Reply:
+        content = messages[-1]["content"]
+        text = content if isinstance(content, str) else " ".join(
+            part.get("text", "") for part in content if isinstance(part, dict))
+        self.prompts.append(text)
+        usage = LLMUsage(calls=1, prompt_tokens=len(text.split()), completion_tokens=1, latency_s=self.latency_s)
+        self.total_usage.add(usage)
+        return _Reply(self.answer(text), usage)
+
+    def drain_faults(self) -> list[dict[str, Any]]:
+        return []
+
+    def close(self) -> None:
+        pass
 
 
 DOUBLES = {

@@ -4,5 +4,3 @@ name: oracle
 visited_radius_m: 1.0
 # Cut the path where it first enters the success region (no overshoot between sensing steps).
 trim_to_success: true
-# Spacing (m) of the success checks along the path.
-trim_step_m: 0.1

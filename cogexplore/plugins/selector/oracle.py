@@ -12,7 +12,7 @@ import numpy as np
 
 from cogexplore.core.interfaces import SelectionContext, Selector
 from cogexplore.core.planning import path_length
-from cogexplore.core.types import Candidate, CandidateKind, Decision, Pose
+from cogexplore.core.types import Candidate, CandidateKind, Decision
 from cogexplore.plugins.selector._geometry import nearest_unvisited
 
 
@@ -22,11 +22,9 @@ class OracleConfig:
 
     # xy radius (m) for the fallback when the ground truth has no path: nearest unvisited point.
     visited_radius_m: float = 1.0
-    # Cut the path where it first enters the success region (checked every ``trim_step_m``), so the
-    # robot stops on the region's edge instead of sensing its way up to a metre past it.
+    # Cut the path where it first enters the success region (``GroundTruth.first_success_along``,
+    # the query the loop stops the motion with), so the planned length is the length driven.
     trim_to_success: bool = True
-    # Spacing (m) of the success checks along the path.
-    trim_step_m: float = 0.1
 
 
 class OracleSelector(Selector):
@@ -92,18 +90,15 @@ class OracleSelector(Selector):
         )
 
     def _trim(self, path: np.ndarray, gt) -> np.ndarray:
-        """``path`` up to the first sampled point inside the success region (unchanged if none)."""
+        """``path`` up to its first point inside the success region (unchanged if none)."""
+        s = gt.first_success_along(path)
+        if s is None:
+            return path
         seg = np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1)
         cum = np.concatenate([[0.0], np.cumsum(seg)])
-        if cum[-1] <= 0:
+        if len(seg) == 0 or s >= cum[-1]:
             return path
-        step = max(1e-3, self.config.trim_step_m)
-        for s in np.append(np.arange(0.0, cum[-1], step), cum[-1]):
-            k = min(int(np.searchsorted(cum, s, side="right")) - 1, len(seg) - 1)
-            f = 0.0 if seg[k] <= 0 else (s - cum[k]) / seg[k]
-            p = path[k] + f * (path[k + 1] - path[k])
-            d = path[k + 1, :2] - path[k, :2]
-            z = float(p[2]) if p.shape[0] > 2 else 0.0
-            if gt.is_success(Pose(float(p[0]), float(p[1]), z, float(np.arctan2(d[1], d[0])))):
-                return np.vstack([path[: k + 1], p[None, :]])
-        return path
+        k = min(int(np.searchsorted(cum, s, side="right")) - 1, len(seg) - 1)
+        f = 0.0 if seg[k] <= 0 else (s - cum[k]) / seg[k]
+        p = path[k] + f * (path[k + 1] - path[k])
+        return np.vstack([path[: k + 1], p[None, :]])

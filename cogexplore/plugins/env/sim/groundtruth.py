@@ -150,9 +150,48 @@ class SimGroundTruth(GroundTruth):
         return np.column_stack([xy, np.zeros(len(xy))])
 
     def is_success(self, pose: Pose) -> bool:
-        eye = np.array([[pose.x, pose.y, pose.z + self.eye_height]])
+        return bool(self._success_at(pose.xy[None, :], np.array([pose.z]))[0])
+
+    def first_success_along(self, path: np.ndarray) -> float | None:
+        """Samples the path every ``success_step_m`` with one vectorised success test, then bisects
+        between the last miss and the first hit to about a millimetre."""
+        pts = np.atleast_2d(np.asarray(path, dtype=float))
+        z = pts[:, 2] if pts.shape[1] > 2 else np.zeros(len(pts))
+        xy = pts[:, :2]
+        if len(pts) == 1:
+            return 0.0 if bool(self._success_at(xy, z)[0]) else None
+        seg = np.linalg.norm(np.diff(xy, axis=0), axis=1)
+        cum = np.concatenate([[0.0], np.cumsum(seg)])
+
+        def at(s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(seg) - 1)
+            f = np.where(seg[k] > 0, (s - cum[k]) / np.maximum(seg[k], 1e-12), 0.0)
+            return xy[k] + f[:, None] * (xy[k + 1] - xy[k]), z[k] + f * (z[k + 1] - z[k])
+
+        s = np.append(np.arange(0.0, cum[-1], max(1e-3, self.success_step_m)), cum[-1])
+        hit = self._success_at(*at(s))
+        if not hit.any():
+            return None
+        i = int(np.argmax(hit))
+        if i == 0:
+            return 0.0
+        lo, hi = float(s[i - 1]), float(s[i])
+        while hi - lo > 1e-3:
+            mid = (lo + hi) / 2
+            if self._success_at(*at(np.array([mid])))[0]:
+                hi = mid
+            else:
+                lo = mid
+        return hi
+
+    def _success_at(self, xy: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """For robot positions ``xy`` (N, 2) at base heights ``z`` (N,): is the target found there?"""
+        ok = np.zeros(len(xy), dtype=bool)
         for t in self.targets:
-            if float(footprint_distance(pose.xy, t.x, t.y, t.yaw, t.size[0], t.size[1], t.shape)) <= self.radius:
-                if bool(visible_from(self.world, eye, t)[0]):
-                    return True
-        return False
+            near = np.asarray(footprint_distance(xy, t.x, t.y, t.yaw, t.size[0], t.size[1], t.shape)) <= self.radius
+            near &= ~ok
+            if near.any():
+                eye = np.column_stack([xy[near], z[near] + self.eye_height])
+                idx = np.nonzero(near)[0]
+                ok[idx[visible_from(self.world, eye, t)]] = True
+        return ok
