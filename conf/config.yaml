@@ -16,8 +16,10 @@ defaults:
 seed: 0
 # Mission time limit in simulated seconds (the paper's 45 minutes).
 time_limit_s: 2700
-# Charge the wall-clock latency of LLM calls to the mission clock.
-charge_llm_latency: false
+# Charge the wall-clock latency of model calls (selection, scene description, label generation,
+# memory compression) to the mission clock, as the paper's real-time simulator did. auto: charged
+# whenever the run uses a model (an llm is configured), not otherwise; true/false force it.
+charge_llm_latency: auto
 
 loop:
   # Hard cap on selector calls per episode.

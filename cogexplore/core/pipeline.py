@@ -153,7 +153,9 @@ class EpisodeSettings:
 
     seed: int
     time_limit_s: float
-    charge_llm_latency: bool
+    #: Charge the latency of model calls to the mission clock: True, False, or None for ``auto``
+    #: (charged whenever the pipeline uses a model; resolved by ``cogexplore.core.loop.uses_model``).
+    charge_llm_latency: bool | None
 
 
 def episode_settings(cfg: Mapping[str, Any]) -> EpisodeSettings:
@@ -162,9 +164,11 @@ def episode_settings(cfg: Mapping[str, Any]) -> EpisodeSettings:
     limit = _number(cfg, "time_limit_s", float, 2700.0)
     if not (limit > 0 and limit != float("inf")):
         raise ConfigError(f"time_limit_s: must be a positive number of seconds, got {cfg.get('time_limit_s')!r}")
-    charge = cfg.get("charge_llm_latency", False)
-    if not isinstance(charge, bool):
-        raise ConfigError(f"charge_llm_latency: expected true or false, got {charge!r}")
+    charge = cfg.get("charge_llm_latency", "auto")
+    if isinstance(charge, str) and charge.strip().lower() == "auto":
+        charge = None
+    elif not isinstance(charge, bool):
+        raise ConfigError(f"charge_llm_latency: expected auto, true or false, got {charge!r}")
     return EpisodeSettings(seed=seed, time_limit_s=limit, charge_llm_latency=charge)
 
 

@@ -5,6 +5,10 @@ After each decision the entry is compressed: by the LLM with ``memory_compress.j
 (position, chosen point, label, a trimmed justification). ``window`` keeps the last N entries
 (the paper: 10), ``full`` keeps all of them, ``none`` keeps nothing.
 
+When the decision follows an interrupt (the robot left its route for a target detection), the
+loop's interrupt text opens the entry verbatim, whatever the compression: the paper adds the
+interrupt to the summary, so later prompts still know the robot went to that detection.
+
 The kept entry is stored in ``decision.extras["memory_entry"]`` and the compression call's usage in
 ``decision.extras["memory_usage"]`` (also summed in ``memory.usage``; the LLM client's
 ``total_usage`` counts every call of the run).
@@ -107,6 +111,8 @@ class _CompressingMemory(Memory):
 
     def record(self, decision: Decision, context: SelectionContext) -> MemoryEntry | None:
         summary = self._compress(decision, context)
+        if context.interrupt:
+            summary = f"{' '.join(context.interrupt.split())} {summary}"
         entry = MemoryEntry(
             step=int(context.step),
             time_s=float(context.time_s),

@@ -135,3 +135,19 @@ def test_llm_compression_is_bounded_and_falls_back() -> None:
         offline = build("full", llm_context(server), use_llm=False)
         offline.record(decision(), sample_selection_context())
         assert server.request_count == 0
+
+
+INTERRUPT = ("While driving to point 3, the detector reported a fire extinguisher (confidence 0.80) at "
+             "(5.0, 8.0, 0.5); the robot interrupted its route and went to it.")
+
+
+def test_an_interrupt_opens_the_entry_of_the_next_decision() -> None:
+    # The paper adds the interrupt to the summary: it must outlive the one prompt that reports it.
+    ctx = dataclasses.replace(sample_selection_context(), interrupt=INTERRUPT)
+    entry = build("window").record(decision(), ctx)
+    assert entry.summary.startswith(INTERRUPT + " At (2.00, 2.00, 0.00) I chose frontier point 2")
+    with ScriptedLLMServer("I walked on.") as server:
+        compressed = build("full", llm_context(server)).record(decision(), ctx)
+    assert compressed.summary == INTERRUPT + " I walked on."
+    assert build("window").record(decision(), sample_selection_context()).summary.startswith("At ")
+    assert build("none").record(decision(), ctx) is None
