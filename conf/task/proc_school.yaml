@@ -1,5 +1,6 @@
 # A generated school (procedural:school:<scene_seed>; see the sim's SCENES.md). The start is chosen
-# by the simulator, reproducibly, with the target out of view.
+# by the simulator, reproducibly, with the target out of view. Every generated school has a fire
+# extinguisher, whatever the seed (GUARANTEED["school"] in cogexplore/plugins/env/sim/procedural.py).
 #   cogexplore task=proc_school task.scene_seed=3
 name: proc_school${.scene_seed}
 scene: procedural:school:${.scene_seed}

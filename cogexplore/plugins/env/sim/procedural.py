@@ -9,6 +9,11 @@ objects kept clear of doorways. The result is the same mapping a scene file hold
 same parser, so a generated scene can be saved as YAML and edited. Objects the robot could not get
 within reach of are removed, so every object is a reachable target. Same (kind, seed) gives the
 same mapping and therefore the same :attr:`Scene.hash`.
+
+Every scene of a kind holds its :data:`GUARANTEED` classes (the targets of
+``conf/task/proc_<kind>.yaml``): the room priors alone leave them out of some seeds, so a scene that
+lacks one after generation, or loses it to pruning, gets one placed by a repair step that draws from
+its own random stream — scenes that had it are exactly what they were.
 """
 
 from __future__ import annotations
@@ -42,16 +47,23 @@ class _KindSpec:
     door_width: float
     wall_height: float
     outdoor_p: float
+    # Object classes every scene of this kind contains, whatever the seed: the targets of the
+    # kind's task (conf/task/proc_<kind>.yaml). Each must be listed by the prior of a required room.
+    guaranteed: tuple[str, ...] = ()
 
 
 _KINDS: dict[str, _KindSpec] = {
     "office": _KindSpec((22, 40), (2.2, 2.8), (4.0, 8.0), (5.0, 8.0), ("lobby", "kitchen", "bathroom"),
-                        {"office": 6, "conference": 2, "lounge": 1.5, "storage": 1}, 1.2, 3.0, 0.4),
+                        {"office": 6, "conference": 2, "lounge": 1.5, "storage": 1}, 1.2, 3.0, 0.4, ("microwave",)),
     "school": _KindSpec((30, 48), (3.0, 3.6), (8.0, 10.0), (8.0, 11.0), ("lobby", "library", "bathroom"),
-                        {"classroom": 7, "gym": 1, "storage": 1, "kitchen": 0.7}, 1.4, 3.2, 0.2),
+                        {"classroom": 7, "gym": 1, "storage": 1, "kitchen": 0.7}, 1.4, 3.2, 0.2,
+                        ("fire extinguisher",)),
     "home": _KindSpec((9, 15), (1.6, 2.0), (3.2, 5.5), (3.5, 5.0), ("living room", "kitchen", "bathroom"),
-                      {"bedroom": 4, "storage": 1, "office": 1}, 1.1, 2.6, 0.3),
+                      {"bedroom": 4, "storage": 1, "office": 1}, 1.1, 2.6, 0.3, ("sofa",)),
 }
+
+#: Object classes every generated scene of a kind contains, for every seed (kind -> classes).
+GUARANTEED: dict[str, tuple[str, ...]] = {k: s.guaranteed for k, s in _KINDS.items()}
 
 
 def parse_procedural_ref(ref: str) -> tuple[str, int]:
@@ -85,6 +97,9 @@ class _Furnisher:
 
     def _clear_of_doors(self, x, y, margin):
         return all(math.hypot(x - dx, y - dy) > margin for dx, dy in self.doors)
+
+    def _floor_clear_of_doors(self, x, y, ex, ey, box):
+        return self._clear_of_doors(x, y, max(ex, ey) + 1.3)
 
     def _free(self, box, gap):
         x0, y0, x1, y1 = box
@@ -152,8 +167,11 @@ class _Furnisher:
                 margin = 0.9  # keep a walkway along the walls
                 if rx1 - rx0 < 2 * (ex + margin) or ry1 - ry0 < 2 * (ey + margin):
                     continue
-                x = self.rng.uniform(rx0 + ex + margin, rx1 - ex - margin)
-                y = self.rng.uniform(ry0 + ey + margin, ry1 - ey - margin)
+                xlo, xhi, ylo, yhi = rx0 + ex + margin, rx1 - ex - margin, ry0 + ey + margin, ry1 - ey - margin
+                if xhi < xlo or yhi < ylo:  # an exact fit, lost to rounding: numpy refuses high < low
+                    continue
+                x = self.rng.uniform(xlo, xhi)
+                y = self.rng.uniform(ylo, yhi)
                 gap = 0.9
             if not (math.isfinite(x) and math.isfinite(y)):
                 continue
@@ -162,7 +180,7 @@ class _Furnisher:
             box = (x - ex, y - ey, x + ex, y + ey)
             if box[0] < rx0 + 0.05 or box[2] > rx1 - 0.05 or box[1] < ry0 + 0.05 or box[3] > ry1 - 0.05:
                 continue
-            if not self._clear_of_doors(x, y, max(ex, ey) + 1.3) or not self._free(box, gap):
+            if not self._floor_clear_of_doors(x, y, ex, ey, box) or not self._free(box, gap):
                 continue
             oid = self._id(cls)
             self.objects.append({"id": oid, "class": cls, "at": [x, y], "yaw_deg": yaw})
@@ -179,7 +197,8 @@ def _order(classes):
 
 
 def generate_mapping(kind: str, seed: int) -> dict:
-    """The scene mapping (as a scene file would hold it) of ``procedural:<kind>:<seed>``."""
+    """The scene mapping (as a scene file would hold it) of ``procedural:<kind>:<seed>``, before the
+    unreachable objects are pruned; it holds every class of ``GUARANTEED[kind]``."""
     if kind not in _KINDS:
         raise SceneError(f"procedural scene kind '{kind}' unknown; kinds: {', '.join(KINDS)}")
     spec = _KINDS[kind]
@@ -271,7 +290,7 @@ def generate_mapping(kind: str, seed: int) -> dict:
         for cls in _order([c for c, (p_, n) in ROOM_PRIORS["outdoor"].objects.items() if rng.random() < p_]):
             for _ in range(int(rng.integers(1, ROOM_PRIORS["outdoor"].objects[cls][1] + 1))):
                 f.place(cls)
-    return {
+    mapping = {
         "name": f"procedural-{kind}-{seed}",
         "description": f"Procedurally generated {kind} (seed {seed}).",
         "defaults": {"wall_height": spec.wall_height, "wall_thickness": 0.15, "door_width": spec.door_width,
@@ -281,6 +300,146 @@ def generate_mapping(kind: str, seed: int) -> dict:
         "windows": windows,
         "objects": objects,
     }
+    return _guarantee(mapping, kind, seed, "generation")
+
+
+def _missing(mapping: dict, kind: str) -> list[str]:
+    present = {o["class"] for o in mapping["objects"]}
+    return [c for c in _KINDS[kind].guaranteed if c not in present]
+
+
+def _inside(p, rect, tol: float = 0.0) -> bool:
+    return rect[0] - tol <= p[0] <= rect[2] + tol and rect[1] - tol <= p[1] <= rect[3] + tol
+
+
+def _on_edge(p, rect, tol: float = 0.2) -> bool:
+    x0, y0, x1, y1 = rect
+    on_x = min(abs(p[0] - x0), abs(p[0] - x1)) <= tol and y0 - tol <= p[1] <= y1 + tol
+    on_y = min(abs(p[1] - y0), abs(p[1] - y1)) <= tol and x0 - tol <= p[0] <= x1 + tol
+    return on_x or on_y
+
+
+class _RoomRefurnisher(_Furnisher):
+    """A :class:`_Furnisher` for a room that is already furnished: it knows the room's doors, floor
+    footprints and surfaces from the mapping, and gives ids no other object has."""
+
+    def __init__(self, rng, mapping: dict, room: dict, objects: list[dict]) -> None:
+        rect = tuple(room["rect"])
+        mine = [d for d in mapping["doors"] if _on_edge(d["at"], rect)]
+        # The corridor is furnished along its south wall only (see generate_mapping).
+        super().__init__(rng, rect, [tuple(d["at"]) for d in mine], objects, f"{room['id']}_extra",
+                         sides=(0,) if room["type"] == "hallway" else (0, 1, 2, 3))
+        self.owners: list[str | None] = []  # id of the floor object of each footprint
+        self.displaced: list[tuple[tuple[float, float, float, float], str]] = []
+        #: Keep floor objects out of each doorway's approach (its width plus 0.1 m each side, 1 m
+        #: deep) instead of the generator's rule (centre 1.3 m beyond the object's half size from
+        #: every door), which no spot of a small room with three doors may meet for a sofa.
+        self.relaxed = False
+        self.approaches = []
+        for d in mine:
+            (dx, dy), hw = d["at"], d["width"] / 2 + 0.1
+            vertical = min(abs(dx - rect[0]), abs(dx - rect[2])) <= 0.2  # the door is in an x = const wall
+            self.approaches.append((dx - 1.0, dy - hw, dx + 1.0, dy + hw) if vertical
+                                   else (dx - hw, dy - 1.0, dx + hw, dy + 1.0))
+        for o in objects:
+            if not _inside(o["at"], rect):
+                continue
+            oc = OBJECT_CLASSES[o["class"]]
+            on = o.get("on", oc.placement)
+            x, y = o["at"]
+            if on == "wall":
+                if oc.mount_height_m < 0.7:
+                    self.footprints.append((x - 0.3, y - 0.3, x + 0.3, y + 0.3))
+                    self.owners.append(None)  # wall objects stay
+            elif on == "floor":
+                w, d, _ = oc.size
+                yaw = int(o.get("yaw_deg", 0))
+                ex, ey = ((w / 2, d / 2) if yaw % 180 == 0 else (d / 2, w / 2))
+                ex, ey = ex + 0.02, ey + 0.02
+                self.footprints.append((x - ex, y - ey, x + ex, y + ey))
+                self.owners.append(o["id"])
+                if oc.surface:
+                    self.surfaces.append({"id": o["id"], "x": x, "y": y, "w": w, "d": d, "yaw": yaw})
+        self.taken = {o["id"] for o in objects}
+
+    def clear_floor(self) -> None:
+        """Place as if the room's floor furniture were not there; :meth:`cleared` then names what
+        the new objects displace."""
+        self.displaced = [(b, oid) for b, oid in zip(self.footprints, self.owners) if oid is not None]
+        self.footprints = [b for b, oid in zip(self.footprints, self.owners) if oid is None]
+        self.owners = [None] * len(self.footprints)
+        self.surfaces = []
+
+    def cleared(self) -> set[str]:
+        new = self.footprints[len(self.owners):]
+        gap = 0.1
+        return {oid for (x0, y0, x1, y1), oid in self.displaced
+                if any(not (x1 + gap <= a0 or a1 + gap <= x0 or y1 + gap <= b0 or b1 + gap <= y0)
+                       for a0, b0, a1, b1 in new)}
+
+    def _floor_clear_of_doors(self, x, y, ex, ey, box):
+        if not self.relaxed:
+            return super()._floor_clear_of_doors(x, y, ex, ey, box)
+        return all(box[2] <= a0 or a1 <= box[0] or box[3] <= b0 or b1 <= box[1] for a0, b0, a1, b1 in self.approaches)
+
+    def _id(self, cls):
+        oid = super()._id(cls)
+        while oid in self.taken:
+            oid = super()._id(cls)
+        self.taken.add(oid)
+        return oid
+
+
+_GUARANTEE_TRIES = 40
+
+
+def _guarantee(mapping: dict, kind: str, seed: int, stage: str) -> dict:
+    """``mapping`` with one object added for each of the kind's guaranteed classes it lacks.
+
+    The object goes into a room whose prior lists its class (on a surface from that prior, placed
+    first if the room has none), if need be displacing that room's floor furniture. The draws come
+    from a stream of their own (seeded by kind, seed and ``stage``), so a scene that already holds
+    every guaranteed class is returned unchanged and its generation stream is not shifted; added
+    objects have ``_extra_`` in their id.
+    """
+    missing = _missing(mapping, kind)
+    if not missing:
+        return mapping
+    rng = np.random.default_rng([int(seed) & 0xFFFFFFFF, zlib.crc32(kind.encode()), zlib.crc32(stage.encode())])
+    objects = [dict(o) for o in mapping["objects"]]
+    for cls in missing:
+        oc = OBJECT_CLASSES[cls]
+        hosts = [r for r in mapping["rooms"] if cls in ROOM_PRIORS[r["type"]].objects
+                 and not (r["type"] == "hallway" and oc.placement == "floor")]  # the corridor stays open
+        if not hosts:
+            raise SceneError(f"procedural:{kind}:{seed}: no room can hold the guaranteed '{cls}' "
+                             f"(no room type whose prior lists it)")
+        for attempt in range(_GUARANTEE_TRIES):
+            room = hosts[int(rng.integers(len(hosts)))]
+            f = _RoomRefurnisher(rng, mapping, room, objects)
+            # First as the generator would, then with the doorway-approach rule, and last making room
+            # by removing the floor furniture in the way (a small room with three doors may hold
+            # no sofa otherwise).
+            f.relaxed = attempt >= _GUARANTEE_TRIES // 4
+            if attempt >= 3 * _GUARANTEE_TRIES // 4:
+                f.clear_floor()
+            n = len(objects)
+            if oc.placement == "furniture" and not f.surfaces:
+                prior = ROOM_PRIORS[room["type"]].objects
+                for sc in [c for c in prior if OBJECT_CLASSES[c].surface]:
+                    f.place(sc)
+                    if f.surfaces:
+                        break
+            f.place(cls)
+            if any(o["class"] == cls for o in objects[n:]):
+                gone = _dependants({"objects": objects}, f.cleared())
+                objects[:] = [o for o in objects if o["id"] not in gone]
+                break
+            del objects[n:]  # a surface placed for it stays only if the object went on it
+        else:
+            raise SceneError(f"procedural:{kind}:{seed}: could not place the guaranteed '{cls}' "
+                             f"in {_GUARANTEE_TRIES} tries")
+    return dict(mapping, objects=objects)
 
 
 def _dependants(mapping: dict, bad: set[str]) -> set[str]:
@@ -335,8 +494,21 @@ def _prune_unreachable(mapping: dict, source: str) -> dict:
     return dict(mapping, objects=[o for o in mapping["objects"] if o["id"] not in bad])
 
 
+_PRUNE_REPAIRS = 5
+
+
 def generate_scene(kind: str, seed: int) -> Scene:
-    """The validated :class:`Scene` of ``procedural:<kind>:<seed>``."""
+    """The validated :class:`Scene` of ``procedural:<kind>:<seed>``: every object reachable, every class
+    of ``GUARANTEED[kind]`` present (a one-line :class:`SceneError` if that cannot be met)."""
     source = f"procedural:{kind}:{seed}"
     mapping = _prune_unreachable(generate_mapping(kind, seed), source)
+    for attempt in range(_PRUNE_REPAIRS):
+        if not _missing(mapping, kind):
+            break
+        # Pruning dropped a guaranteed object (it blocked a doorway, had no view, or stood on
+        # furniture that did): place it again elsewhere, from a stream of its own.
+        mapping = _prune_unreachable(_guarantee(mapping, kind, seed, f"after pruning {attempt}"), source)
+    if _missing(mapping, kind):
+        raise SceneError(f"{source}: no reachable '{_missing(mapping, kind)[0]}' after {_PRUNE_REPAIRS} "
+                         f"placements; every {kind} must have one")
     return parse_scene(mapping, source, name=mapping["name"])
