@@ -290,3 +290,24 @@ def test_full_scenes_that_kept_their_target_are_unchanged(kind):
     assert rows
     for s, row in rows.items():
         assert generate_scene(kind, s).hash[:16] == row["scene"], (kind, s)
+
+
+def test_making_room_for_the_target_only_displaces_floor_furniture_of_its_room(monkeypatch):
+    """home 837672503: its small living room has three doors and no free wall for a sofa, so the
+    repair moves the bookshelf out; nothing else in the scene changes."""
+    import cogexplore.plugins.env.sim.procedural as procedural
+
+    new = generate_mapping("home", 837672503)
+    monkeypatch.setattr(procedural, "_guarantee", lambda mapping, *a: mapping)
+    raw = generate_mapping("home", 837672503)
+    assert {k: v for k, v in new.items() if k != "objects"} == {k: v for k, v in raw.items() if k != "objects"}
+    added = [o for o in new["objects"] if o not in raw["objects"]]
+    removed = [o for o in raw["objects"] if o not in new["objects"]]
+    assert [o["class"] for o in added] == ["sofa"] and "_extra_" in added[0]["id"]
+    room = next(r for r in new["rooms"] if _inside_rect(added[0]["at"], r["rect"]))
+    assert removed and all(_inside_rect(o["at"], room["rect"]) and o.get("on", "floor") == "floor"
+                           for o in removed)
+
+
+def _inside_rect(p, rect) -> bool:
+    return rect[0] <= p[0] <= rect[2] and rect[1] <= p[1] <= rect[3]
