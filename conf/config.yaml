@@ -51,6 +51,9 @@ output:
   topdown_png: true
   # Keep the full prompt text of each decision in decisions.jsonl.
   save_prompts: true
+  # Record the episode for the Rerun viewer as episode.rrd (map, candidates, tracks, camera images
+  # and the reasoning on one timeline; open it with `cogexplore view RUN_DIR`). Needs the extra viz.
+  rerun: false
 
 hydra:
   callbacks:

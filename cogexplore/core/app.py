@@ -1,7 +1,8 @@
 """The Hydra application behind ``cogexplore``: compose the config, run one episode, write outputs.
 
 Outputs in Hydra's run directory: ``.hydra/config.yaml`` (the resolved config), ``result.json``,
-``decisions.jsonl`` (one record per decision, written as it happens) and ``topdown.png``.
+``decisions.jsonl`` (one record per decision, written as it happens) and ``topdown.png``; with
+``output.rerun=true`` also ``episode.rrd``, the episode as a Rerun recording (extra ``viz``).
 """
 
 from __future__ import annotations
@@ -71,12 +72,21 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
     pipeline = build_pipeline(cfg, run_dir)
     decisions = DecisionLog(run_dir / "decisions.jsonl", save_prompts=bool(output.get("save_prompts", True)))
     progress = EpisodeProgress(f"{task.name}/{pipeline.names.get('selector')}", settings.time_limit_s)
+    recorder = None
 
     def on_decision(record: dict[str, Any]) -> None:
         decisions.write(record)
         progress.update(record)
+        if recorder is not None:
+            recorder.decision(record)
 
     try:
+        if output.get("rerun", False):
+            # Imported only here: a run without a recording never imports rerun.
+            from cogexplore.viz.rerun_recorder import RerunRecorder
+
+            recorder = RerunRecorder(run_dir / "episode.rrd", pipeline, describe_every=loop.describe_every,
+                                     name=task.name)
         episode = run_episode(
             pipeline,
             task,
@@ -84,13 +94,18 @@ def run_from_config(cfg: DictConfig, run_dir: Path, store_dir: Path | None = Non
             loop=loop,
             charge_llm_latency=settings.charge_llm_latency,
             on_decision=on_decision,
+            on_sense=recorder.sense if recorder is not None else None,
         )
+        if recorder is not None:
+            recorder.close(episode.result.to_dict(), episode.trajectory)
         if output.get("topdown_png", True):
             pipeline.env.render_topdown(run_dir / "topdown.png", episode.trajectory)
             extent = pipeline.env.render_topdown(run_dir / "map.png", None, bare=True)
             if isinstance(extent, (list, tuple)) and len(extent) == 4:
                 write_json_atomic(run_dir / "map.json", {"extent": [float(v) for v in extent], "image": "map.png"})
     finally:
+        if recorder is not None:
+            recorder.close()
         progress.close()
         decisions.close()
         pipeline.close()

@@ -6,6 +6,8 @@ Subcommands that are not Hydra overrides are dispatched here before Hydra sees t
                                            templates distributions ship (imports nothing unless
                                            --check, which also checks each plugin's config file)
     cogexplore report DIR [--out OUT]      tables, box plots and replays over a sweep directory
+    cogexplore view RUN_DIR [--web]        open a run's Rerun recording (episode.rrd, from
+                                           output.rerun=true) in the Rerun viewer
 
 Everything else is handed to the Hydra application: ``cogexplore selector=llm task=fe2``,
 ``cogexplore -m seed='range(5)'``, ``cogexplore --help``. Set ``COGEXPLORE_DEBUG=1`` to see full
@@ -78,6 +80,47 @@ def plugins_command(argv: list[str]) -> int:
     if not args.check:
         print("\n(run 'cogexplore plugins --check' to import each plugin and report whether it loads)")
     return 1 if failures else 0
+
+
+def view_command(argv: list[str]) -> int:
+    """Open a run's Rerun recording (``episode.rrd``, written with ``output.rerun=true``) in the
+    Rerun viewer; ``--web`` serves the web viewer instead. Without a display (and without
+    ``--web``), print how to open it rather than fail."""
+    import importlib.util
+    import shutil
+    import subprocess
+
+    parser = OneLineParser(prog="cogexplore view", description=view_command.__doc__)
+    parser.add_argument("run_dir", type=Path, help="a run directory (or an .rrd file)")
+    parser.add_argument("--web", action="store_true", help="serve the web viewer and open it in a browser")
+    args = parser.parse_args(argv)
+    path = args.run_dir if args.run_dir.suffix == ".rrd" else args.run_dir / "episode.rrd"
+    if not path.is_file():
+        hint = "" if args.run_dir.exists() else " (no such directory)"
+        raise CogExploreError(f"no recording {path}{hint}: run the episode with output.rerun=true")
+    if importlib.util.find_spec("rerun") is None:
+        raise CogExploreError("cogexplore view needs the optional extra 'viz' (rerun-sdk): "
+                              "pip install 'cogexplore[viz]'")
+    viewer = shutil.which("rerun") or shutil.which("rerun", path=str(Path(sys.executable).parent))
+    command = [viewer] if viewer else [sys.executable, "-m", "rerun"]
+    command += (["--web-viewer", str(path)] if args.web else [str(path)])
+    if not args.web and not _has_display():
+        import importlib.metadata
+
+        version = importlib.metadata.version("rerun-sdk")
+        print(f"no display here to open the Rerun viewer. To look at {path}:\n"
+              f"  in a browser (here, or through an ssh port forward):  cogexplore view {args.run_dir} --web\n"
+              f"  on a machine with a display:  pip install rerun-sdk=={version} && rerun {path.name}")
+        return 0
+    return subprocess.call(command)
+
+
+def _has_display() -> bool:
+    """Whether a native viewer window can open: always on macOS and Windows, on Linux only with an
+    X11 or Wayland display."""
+    if sys.platform in ("darwin", "win32"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def _data_sources(check: bool) -> list[tuple[str, str, str, str, str | None]]:
@@ -237,6 +280,8 @@ def main(argv: list[str] | None = None) -> int:
             from cogexplore.core.report import report_command
 
             return report_command(argv[1:])
+        if argv and argv[0] == "view":
+            return view_command(argv[1:])
         # Anything else is a Hydra command line.
         from cogexplore.core import app
 
@@ -246,6 +291,10 @@ def main(argv: list[str] | None = None) -> int:
         from hydra_plugins.cogexplore_searchpath.searchpath import register_with_hydra
 
         register_with_hydra()
+        # Likewise the Ray launcher (hydra/launcher=ray_local); it imports Ray only when it launches.
+        from hydra_plugins.cogexplore_ray_launcher import ray_launcher
+
+        ray_launcher.register_with_hydra()
         # Hydra prints its errors over several lines (with a traceback for errors in the job):
         # have it raise them instead, so that they reach the user as one line below.
         os.environ["HYDRA_FULL_ERROR"] = "1"

@@ -160,6 +160,23 @@ class GroundTruth(abc.ABC):
         return None
 
 
+@dataclass
+class SceneMesh:
+    """One piece of an environment's static geometry, as a triangle mesh for viewers.
+
+    ``name`` is a short path-like name (``walls``, ``glass``, ``floor``, ``objects``);
+    ``vertices`` (N, 3) are world metres, ``triangles`` (M, 3) index them; ``colours`` is one RGBA
+    (0-255) for the whole mesh or one per vertex (N, 4). ``labels`` optionally names parts of the
+    mesh for hovering: (label, xyz) pairs, e.g. an object's class at its top.
+    """
+
+    name: str
+    vertices: np.ndarray
+    triangles: np.ndarray
+    colours: np.ndarray | tuple[int, int, int, int] = (200, 200, 200, 255)
+    labels: list[tuple[str, tuple[float, float, float]]] = field(default_factory=list)
+
+
 class EnvironmentBackend(Plugin):
     """A world the robot explores: a simulator or a bridge to a real robot."""
 
@@ -188,6 +205,15 @@ class EnvironmentBackend(Plugin):
 
         Returns the world extent ``[xmin, xmax, ymin, ymax]`` that a bare image spans edge to edge
         (replays draw on it), or None if this environment cannot render.
+        """
+        return None
+
+    def scene_geometry(self) -> list[SceneMesh] | None:
+        """The current scene's static geometry (walls, glass, floor, objects), for 3D recordings.
+
+        An optional capability, asked after :meth:`reset` by viewers only: like the ground truth it
+        is privileged knowledge and never reaches a strategy. None (the default) when the backend
+        cannot tell, e.g. a bridge to a real robot.
         """
         return None
 

@@ -75,6 +75,9 @@ class Episode:
 
 
 DecisionCallback = Callable[[dict[str, Any]], None]
+#: An observer of every sensing step: the observation, once the mapper and the detector have taken it
+#: in, and the mission-clock time (s). It only reads: what it does never reaches the episode.
+SenseCallback = Callable[[Observation, float], None]
 
 
 class _Run:
@@ -88,12 +91,14 @@ class _Run:
         loop: LoopConfig,
         charge_llm_latency: bool,
         on_decision: DecisionCallback | None,
+        on_sense: SenseCallback | None = None,
     ) -> None:
         self.p = pipeline
         self.task = task
         self.loop = loop
         self.charge_llm_latency = charge_llm_latency
         self.on_decision = on_decision
+        self.on_sense = on_sense
         self.clock = MissionClock(time_limit_s)
         self.usage = LLMUsage()
         self.labels: list[str] = list(task.labels) or [task.target]
@@ -115,6 +120,8 @@ class _Run:
         if obs.lidar is not None:
             self.p.mapper.integrate(obs.lidar)
         self.p.detector.detect(obs, self.labels)
+        if self.on_sense is not None:
+            self.on_sense(obs, self.clock.time_s)
 
     def charge(self, usage: LLMUsage) -> None:
         self.usage.add(usage)
@@ -393,15 +400,17 @@ def run_episode(
     loop: LoopConfig | None = None,
     charge_llm_latency: bool | None = None,
     on_decision: DecisionCallback | None = None,
+    on_sense: SenseCallback | None = None,
 ) -> Episode:
-    """Run one episode of ``task`` with ``pipeline``; ``on_decision`` sees each decision record.
+    """Run one episode of ``task`` with ``pipeline``; ``on_decision`` sees each decision record,
+    ``on_sense`` each sensing step (:data:`SenseCallback`).
 
     ``charge_llm_latency``: True/False, or None (``auto``) for "charge when a model is in use"
     (:func:`uses_model`). Records reach ``on_decision`` as decisions finish; their ``regret_m``
     is scored once the episode ended and is in the returned :attr:`Episode.decisions`.
     """
     charge = uses_model(pipeline) if charge_llm_latency is None else bool(charge_llm_latency)
-    return _Run(pipeline, task, time_limit_s, loop or LoopConfig(), charge, on_decision).run()
+    return _Run(pipeline, task, time_limit_s, loop or LoopConfig(), charge, on_decision, on_sense).run()
 
 
 def uses_model(pipeline: Pipeline) -> bool:

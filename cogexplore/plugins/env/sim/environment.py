@@ -11,7 +11,7 @@ import numpy as np
 
 from cogexplore.core.errors import ConfigError, SceneError
 from cogexplore.core.grid import Grid2D
-from cogexplore.core.interfaces import EnvironmentBackend, GroundTruth, PluginContext
+from cogexplore.core.interfaces import EnvironmentBackend, GroundTruth, PluginContext, SceneMesh
 from cogexplore.core.types import MoveResult, Observation, Pose, Task
 from cogexplore.plugins.env.sim.groundtruth import SimGroundTruth
 from cogexplore.plugins.env.sim.objects import canonical_class
@@ -248,6 +248,46 @@ class SimEnvironment(EnvironmentBackend):
         """The ground-truth traversability grid (evaluation and oracle use only)."""
         assert self.world is not None
         return self.world.grid
+
+    def scene_geometry(self) -> list[SceneMesh] | None:
+        """Walls (opaque), glass panes, room floors and objects of the current scene as meshes."""
+        if self.world is None:
+            return None
+        from cogexplore.plugins.env.sim.geometry import triangulate_polygon, wall_box
+        from cogexplore.plugins.env.sim.world import _object_mesh
+
+        def merged(meshes, colours=None):
+            vs, ts, cs, off = [], [], [], 0
+            for i, (v, t) in enumerate(meshes):
+                vs.append(np.asarray(v, dtype=np.float32))
+                ts.append(np.asarray(t, dtype=np.int64) + off)
+                if colours is not None:
+                    cs.append(np.tile(np.asarray(colours[i], dtype=np.uint8), (len(v), 1)))
+                off += len(v)
+            return np.vstack(vs), np.vstack(ts), (np.vstack(cs) if colours is not None else None)
+
+        w = self.world
+        out: list[SceneMesh] = []
+        for glass, name, rgba in ((False, "walls", (190, 190, 185, 90)), (True, "glass", (120, 190, 230, 70))):
+            boxes = [wall_box(np.array(p.a), np.array(p.b), p.thickness, p.z0, p.z1)
+                     for p in w.wall_pieces if p.glass == glass]
+            if boxes:
+                v, t, _ = merged(boxes)
+                out.append(SceneMesh(name, v, t, rgba))
+        floor_rgb, _ = w.room_colours()
+        floors, floor_colours = [], []
+        for i, room in enumerate(w.rooms):
+            poly = np.array(room.polygon, dtype=float)
+            floors.append((np.column_stack([poly, np.zeros(len(poly))]), triangulate_polygon(poly)))
+            floor_colours.append((*(int(c) for c in floor_rgb[i]), 255))
+        if floors:
+            v, t, c = merged(floors, floor_colours)
+            out.append(SceneMesh("floor", v, t, c))
+        if w.objects:
+            v, t, c = merged([_object_mesh(o) for o in w.objects], [(*o.colour, 255) for o in w.objects])
+            labels = [(f"{o.cls} ({o.id})", (o.x, o.y, o.z1)) for o in w.objects]
+            out.append(SceneMesh("objects", v, t, c, labels))
+        return out
 
     def render_topdown(self, path: Path, trajectory=None, bare: bool = False) -> list[float] | None:
         if self.world is None:
