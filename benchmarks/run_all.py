@@ -64,8 +64,9 @@ BENCHES: dict[str, Bench] = {
     "llm": Bench("bench_llm_concurrency.py", ("--decisions", "1"), ("--decisions", "1", "--latency", "0.5"),
                  ("llm_concurrency_ratio", "llm_concurrency_same_decisions", "llm_concurrency_fallbacks"), 400),
     # output.rerun=true: episode wall with the recording / without (interleaved, median); needs the viz extra.
-    "rerun": Bench("bench_rerun.py", ("--repeat", "3"), ("--repeat", "1"),
-                   ("rerun_overhead_ratio", "rerun_same_episode", "rerun_rrd_kb_per_decision", "rerun_import_s"), 300),
+    "rerun": Bench("bench_rerun.py", ("--repeat", "5"), ("--repeat", "1", "--decisions", "6"),
+                   ("rerun_overhead_ratio", "rerun_cpu_ratio", "rerun_same_episode", "rerun_rrd_kb_per_decision",
+                    "rerun_import_s"), 300),
 }
 
 

@@ -68,8 +68,9 @@ KIND_COLOURS = {"graph": (70, 130, 255), "frontier": (255, 150, 30), "object": (
 CHOSEN_COLOUR = (255, 230, 0)
 NEW_COLOUR = (255, 255, 255, 110)
 GT_COLOUR = (255, 0, 200)
-#: Traversability texture: free, occupied, unknown (transparent).
-GRID_COLOURS = {FREE: (170, 230, 170, 200), OCCUPIED: (90, 60, 60, 220)}
+#: Traversability texture (opaque: the viewer does not blend textures), cropped to the known cells.
+GRID_COLOURS = {FREE: (175, 225, 175), OCCUPIED: (110, 70, 70)}
+GRID_UNKNOWN = (205, 205, 205)
 
 
 class RerunRecorder:
@@ -113,7 +114,9 @@ class RerunRecorder:
         rec.log(f"{POSE}/heading", rr.Arrows3D(origins=[[0.0, 0.0, 0.7]], vectors=[[0.8, 0.0, 0.0]],
                                                 colors=[(230, 60, 40)]), static=True)
         geometry = self.p.env.scene_geometry()
+        bounds = []
         for mesh in geometry or []:
+            bounds.append(np.asarray(mesh.vertices, dtype=float))
             colours = np.asarray(mesh.colours, dtype=np.uint8)
             kwargs: dict[str, Any] = {"vertex_colors": colours} if colours.ndim == 2 else {"albedo_factor": colours}
             rec.log(f"{SCENE}/{mesh.name}", rr.Mesh3D(vertex_positions=mesh.vertices,
@@ -131,7 +134,9 @@ class RerunRecorder:
             what = getattr(getattr(self.p.env, "task", None), "target", None) or "target"
             rec.log(GT_TARGET, rr.Points3D([target], radii=0.25, colors=[GT_COLOUR],
                                            labels=[f"GROUND TRUTH: {what}"], show_labels=True), static=True)
-        rec.send_blueprint(_blueprint(sorted(obs.cameras)), make_active=True, make_default=True)
+        seen = np.vstack(bounds) if bounds else obs.pose.xyz[None, :] + [[-10, -10, 0], [10, 10, 2]]
+        rec.send_blueprint(_blueprint(sorted(obs.cameras), seen.min(axis=0), seen.max(axis=0)),
+                           make_active=True, make_default=True)
 
     # -- per sensing step ------------------------------------------------------------------------
     def sense(self, obs: Observation, time_s: float) -> None:
@@ -231,11 +236,16 @@ class RerunRecorder:
             self.rec.log(OCCUPIED_VOXELS, rr.Points3D(centres, radii=VOXEL_M / 2, colors=_height_colours(z)))
         grid = mapper.traversability()
         cells = np.asarray(grid.cells)
-        if cells.size:
-            tex = np.zeros(cells.shape + (4,), dtype=np.uint8)
-            for value, rgba in GRID_COLOURS.items():
-                tex[cells == value] = rgba
-            x0, y0 = grid.origin
+        known_rows = np.flatnonzero(((cells == FREE) | (cells == OCCUPIED)).any(axis=1))
+        known_cols = np.flatnonzero(((cells == FREE) | (cells == OCCUPIED)).any(axis=0))
+        if len(known_rows) and len(known_cols):
+            r0, r1, c0, c1 = known_rows[0], known_rows[-1] + 1, known_cols[0], known_cols[-1] + 1
+            cells = cells[r0:r1, c0:c1]
+            tex = np.empty(cells.shape + (3,), dtype=np.uint8)
+            tex[:] = GRID_UNKNOWN
+            for value, rgb in GRID_COLOURS.items():
+                tex[cells == value] = rgb
+            x0, y0 = grid.origin[0] + c0 * grid.resolution, grid.origin[1] + r0 * grid.resolution
             x1, y1 = x0 + cells.shape[1] * grid.resolution, y0 + cells.shape[0] * grid.resolution
             z = 0.02
             self.rec.log(TRAVERSABILITY, rr.Mesh3D(
@@ -290,16 +300,24 @@ def decision_markdown(record: dict[str, Any]) -> str:
     return "\n\n".join(parts)
 
 
-def _blueprint(cameras: list[str]) -> Any:
+def _blueprint(cameras: list[str], lo: np.ndarray, hi: np.ndarray) -> Any:
+    """3D view framing the scene (``lo``..``hi``) from the south, above; the cameras' RGB, the
+    decision's text and the decision log beside it; the time panel on the decision timeline."""
     side: list[Any] = []
     if cameras:
-        side.append(rrb.Horizontal(*[rrb.Spatial2DView(origin=f"{CAMERAS}/{c}", name=c) for c in cameras]))
+        side.append(rrb.Horizontal(*[rrb.Spatial2DView(origin=f"{CAMERAS}/{c}", name=c,
+                                                       contents=["+ $origin/**", "- $origin/depth"])
+                                     for c in cameras]))
+    centre = (np.asarray(lo, dtype=float) + np.asarray(hi, dtype=float)) / 2
+    span = float(max(np.ptp([lo[0], hi[0]]), np.ptp([lo[1], hi[1]]), 5.0))
+    eye = rrb.EyeControls3D(position=centre + [0.0, -0.75 * span, 0.8 * span], look_target=centre,
+                            eye_up=[0.0, 0.0, 1.0])
     side += [rrb.TextDocumentView(origin=REASONING, name="decision"),
              rrb.TextLogView(origin=DECISION_LOG, name="decisions")]
     return rrb.Blueprint(
-        rrb.Horizontal(rrb.Spatial3DView(origin="world", name="map, candidates, tracks"),
+        rrb.Horizontal(rrb.Spatial3DView(origin="world", name="map, candidates, tracks", eye_controls=eye),
                        rrb.Vertical(*side, row_shares=[1, 2, 1][: len(side)]), column_shares=[3, 2]),
-        rrb.TimePanel(timeline=DECISION), collapse_panels=False)
+        rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"), rrb.TimePanel(timeline=DECISION))
 
 
 def _candidate_label(c: dict[str, Any]) -> str:
