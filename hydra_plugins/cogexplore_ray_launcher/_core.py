@@ -30,10 +30,18 @@ class RayLauncherError(HydraException):
     """A sweep that the Ray launcher cannot run or that Ray failed to finish."""
 
 
-def _import_ray() -> Any:
+def _import_ray(local_instance: bool) -> Any:
+    """Ray, imported with the settings this launcher needs (Ray reads them at import)."""
     # Ray folds worker lines that differ only in numbers into "[repeated 3x across cluster]":
-    # that would hide the result line of every episode but one. Read when Ray is imported.
+    # that would hide the result line of every episode but one.
     os.environ.setdefault("RAY_DEDUP_LOGS", "0")
+    if local_instance:
+        # A local instance serves this machine only: without this Ray binds and connects on the
+        # machine's network address instead of the loopback (Ray's switch for single-machine
+        # platforms, read on Linux too). It also reports no usage statistics unless the user
+        # opted in (RAY_USAGE_STATS_ENABLED=1): the user asked for a sweep, not for Ray telemetry.
+        os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
+        os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
     try:
         import ray
     except ImportError as e:
@@ -116,21 +124,24 @@ def launch(launcher: Any, job_overrides: Sequence[Sequence[str]], initial_job_id
     init = _plain(launcher.init, "init")
     remote = _plain(launcher.remote, "remote")
     env = _env_to_forward(launcher.forward_env)
-    ray = _import_ray()
+    if launcher.address is None:
+        env = {}  # workers of the instance started here inherit this environment
+    ray = _import_ray(local_instance=launcher.address is None)
+
+    if env:
+        runtime_env = dict(remote.pop("runtime_env", None) or {})
+        runtime_env["env_vars"] = {**env, **(runtime_env.get("env_vars") or {})}
+        remote["runtime_env"] = runtime_env
+    try:  # checked before any Ray instance starts
+        task = ray.remote(**remote)(_run_in_worker) if remote else ray.remote(_run_in_worker)
+    except (TypeError, ValueError) as e:
+        raise RayLauncherError(f"hydra.launcher.remote: {_describe(e)}") from None
 
     sweep_dir = Path(str(config.hydra.sweep.dir))
     sweep_dir.mkdir(parents=True, exist_ok=True)
     log.info(f"Ray launcher: {len(job_overrides)} jobs, sweep dir {sweep_dir}")
     started = _connect(ray, launcher.address, local, init)
     try:
-        if env:
-            runtime_env = dict(remote.pop("runtime_env", None) or {})
-            runtime_env["env_vars"] = {**env, **(runtime_env.get("env_vars") or {})}
-            remote["runtime_env"] = runtime_env
-        try:
-            task = ray.remote(**remote)(_run_in_worker) if remote else ray.remote(_run_in_worker)
-        except (TypeError, ValueError) as e:
-            raise RayLauncherError(f"hydra.launcher.remote: {_describe(e)}") from None
         # Shared by every job: stored once in the object store instead of pickled per job.
         shared = [ray.put(launcher.hydra_context), ray.put(launcher.task_function), ray.put(Singleton.get_state())]
         cwd = os.getcwd()
