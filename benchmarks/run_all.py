@@ -63,6 +63,11 @@ BENCHES: dict[str, Bench] = {
                        "protocol_projected_idle_s"), 500),
     "llm": Bench("bench_llm_concurrency.py", ("--decisions", "1"), ("--decisions", "1", "--latency", "0.5"),
                  ("llm_concurrency_ratio", "llm_concurrency_same_decisions", "llm_concurrency_fallbacks"), 400),
+    # Whole processes: the default episode (warm embedding cache) vs selector=vefep, interleaved, median.
+    "startup": Bench("bench_startup.py", ("--pairs", "5"), ("--pairs", "5"),
+                     ("default_vs_vefep_wall_ratio", "default_cold_vs_vefep_wall_ratio", "default_decisions_identical",
+                      "default_warm_imports_torch", "default_vs_vefep_rss_ratio", "default_third_party_info_lines"),
+                     900),
     # output.rerun=true: episode wall with the recording / without (interleaved, median); needs the viz extra.
     "rerun": Bench("bench_rerun.py", ("--repeat", "5"), ("--repeat", "1", "--decisions", "6"),
                    ("rerun_overhead_ratio", "rerun_cpu_ratio", "rerun_same_episode", "rerun_rrd_kb_per_decision",

@@ -132,6 +132,7 @@ def hydra_main(cfg: DictConfig) -> None:
     from hydra.types import RunMode
 
     hc = HydraConfig.get()
+    quiet_third_party_logs(hc.verbose)
     run_dir = Path(hc.runtime.output_dir)
     store = (cfg.get("results") or {}).get("store")
     if store is None and hc.mode == RunMode.MULTIRUN:
@@ -158,6 +159,29 @@ def hydra_main(cfg: DictConfig) -> None:
         return
     print(summary_line(result))
     print(f"outputs: {run_dir}")
+
+
+class _DropFontCacheNotice(logging.Filter):
+    def filter(self, record: logging.LogRecord) -> bool:
+        return not str(record.msg).startswith("Matplotlib is building the font cache")
+
+
+def quiet_third_party_logs(verbose: Any = False) -> None:
+    """Console and ``app.log`` get cogexplore's (and Hydra's) INFO and everyone's warnings, not
+    libraries' INFO (Hydra's job logging sets the root logger to INFO: sentence-transformers' model
+    loading, matplotlib's font cache). ``hydra.verbose`` keeps Hydra's levels untouched."""
+    if verbose:
+        return
+    root = logging.getLogger()
+    if root.getEffectiveLevel() < logging.WARNING:
+        root.setLevel(logging.WARNING)
+        for ours in ("cogexplore", "hydra"):  # hydra: the launcher's "#1 : task=..." lines
+            if logging.getLogger(ours).level == logging.NOTSET:
+                logging.getLogger(ours).setLevel(logging.INFO)
+    # A progress note logged as a warning while the font cache is first built, not a problem.
+    font_log = logging.getLogger("matplotlib.font_manager")
+    if not any(isinstance(f, _DropFontCacheNotice) for f in font_log.filters):
+        font_log.addFilter(_DropFontCacheNotice())
 
 
 #: The CLI names a directory here; a failed job writes its message into it, so that the exit status

@@ -13,7 +13,9 @@ revisit:
   # Utility is multiplied by (1 - penalty) per visited position within radius_m.
   penalty: 0.8
 # Similarity backend: embedding (all-MiniLM-L6-v2; an error if not installed), auto (embedding if it
-# loads, else lexical, recorded in the episode record), or lexical.
+# loads, else lexical, recorded in the episode record), or lexical. Embeddings are cached on disk
+# (exact vectors; torch loads only for phrases not cached yet) in $COGEXPLORE_EMBEDDING_CACHE, by
+# default $XDG_CACHE_HOME/cogexplore/embeddings; COGEXPLORE_EMBEDDING_CACHE=off disables it.
 backend: auto
 # Similarities at or below this count as unrelated.
 similarity_floor: 0.15
