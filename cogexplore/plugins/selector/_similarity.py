@@ -238,13 +238,14 @@ def _cpu_kind() -> str:
             flags = next((ln for ln in f if ln.startswith(("flags", "Features"))), "")
     except OSError:
         flags = platform.processor()
-    return f"{platform.machine()} {hashlib.sha256(' '.join(sorted(flags.split())).encode()).hexdigest()[:16]}"
+    digest = hashlib.sha256(" ".join(sorted(flags.split())).encode()).hexdigest()[:16]
+    return f"{platform.machine()} {digest}"
 
 
 def model_fingerprint() -> str:
     """A hash naming the vectors the installed model computes: model name, encoding, CPU kind, the
     versions of the packages that compute them, and the hashes (from the wheel's RECORD) and sizes
-    of the model files. Reads package metadata only (a few ms; no torch import)."""
+    of the model files. Reads package metadata only (tens of ms, once per process; no torch import)."""
     import importlib.metadata as md
 
     parts = [MODEL_NAME, _ENCODING, _cpu_kind()]
