@@ -7,9 +7,12 @@ output directory and callbacks, so an episode's record does not depend on the la
 
 from __future__ import annotations
 
+import contextlib
 import fnmatch
+import io
 import logging
 import os
+import sys
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -93,8 +96,13 @@ def _connect(ray: Any, address: str | None, local: dict[str, Any], init: dict[st
 
 
 def _run_in_worker(hydra_context: Any, sweep_config: DictConfig, task_function: Any, singleton_state: Any,
-                   driver_cwd: str) -> JobReturn:
-    """A job in a Ray worker: Hydra's state as in the driver, then Hydra's ``run_job``."""
+                   driver_cwd: str) -> tuple[JobReturn, str, str]:
+    """A job in a Ray worker: Hydra's state as in the driver, then Hydra's ``run_job``.
+
+    Returns the job's result with what it printed to ``sys.stdout`` and ``sys.stderr``, which the
+    driver prints: Ray forwards worker output asynchronously, and a sweep that ends (and
+    disconnects) right after its last job would lose that job's result line.
+    """
     setup_globals()
     Singleton.set_state(singleton_state)
     HydraConfig.instance().set_config(sweep_config)
@@ -103,11 +111,14 @@ def _run_in_worker(hydra_context: Any, sweep_config: DictConfig, task_function: 
     # the worker shares the driver's file system; a worker elsewhere keeps its own directory.
     if os.path.isdir(driver_cwd):
         os.chdir(driver_cwd)
+    out, err = io.StringIO(), io.StringIO()
     try:
-        return run_job(hydra_context=hydra_context, task_function=task_function, config=sweep_config,
-                       job_dir_key="hydra.sweep.dir", job_subdir_key="hydra.sweep.subdir")
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            ret = run_job(hydra_context=hydra_context, task_function=task_function, config=sweep_config,
+                          job_dir_key="hydra.sweep.dir", job_subdir_key="hydra.sweep.subdir")
     finally:
         os.chdir(worker_cwd)  # Ray reuses worker processes across jobs
+    return ret, out.getvalue(), err.getvalue()
 
 
 def _describe(error: BaseException) -> str:
@@ -172,9 +183,14 @@ def _collect(ray: Any, refs: list[Any], names: list[str]) -> list[JobReturn]:
         ready, pending = ray.wait(pending, num_returns=1)
         for ref in ready:
             try:
-                results[index[ref]] = ray.get(ref)
+                results[index[ref]], out, err = ray.get(ref)
             except ray.exceptions.RayError as e:
                 failures.append(f"job {names[index[ref]]} failed in Ray: {_describe(e)}")
+                continue
+            sys.stdout.write(out)
+            sys.stdout.flush()
+            sys.stderr.write(err)
+            sys.stderr.flush()
     if failures:
         more = f" (and {len(failures) - 1} more)" if len(failures) > 1 else ""
         raise RayLauncherError(failures[0] + more)

@@ -37,15 +37,17 @@ def _free_port() -> int:
 def _ray_env(home: Path) -> dict[str, str]:
     """The environment of every process here that runs Ray: its traffic stays on the loopback.
 
-    Ray binds to the machine's network address unless told otherwise, and the process that heads a
+    Ray binds to the machine's network address unless told otherwise; the process that heads a
     cluster probes cloud metadata servers (169.254.169.254) unless ``~/ray_bootstrap_config.yaml``
-    names the provider, whatever the usage-statistics setting: HOME is a directory holding one.
+    names the provider, whatever the usage-statistics setting (HOME is a directory holding one);
+    and a `ray start` head with usage statistics off reports that to its usage server (sent to a
+    closed loopback port here). Checked with strace: only 127.0.0.1 and unix sockets remain.
     """
     home.mkdir(parents=True, exist_ok=True)
     (home / "ray_bootstrap_config.yaml").write_text("provider:\n  type: local\n")
     env = {k: v for k, v in os.environ.items() if not k.startswith("RAY_")}
     return {**env, "HOME": str(home), "RAY_USAGE_STATS_ENABLED": "0", "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0",
-            "CI": "1"}
+            "RAY_USAGE_STATS_REPORT_URL": "http://127.0.0.1:9/", "CI": "1"}
 
 
 def _cli(*args: str, home: Path, timeout: float = 600) -> subprocess.CompletedProcess:
@@ -81,7 +83,8 @@ def ray_cluster():
     env = _ray_env(temp_dir / "home")
     # Ray's token authentication: the head refuses to start without a token, which the sweep's
     # driver then reads from the same (temporary) home.
-    subprocess.run([ray, "get-auth-token", "--generate"], env=env, check=True, capture_output=True, timeout=120)
+    token = subprocess.run([ray, "get-auth-token", "--generate"], env=env, capture_output=True, text=True, timeout=120)
+    assert token.returncode == 0 or "No such command" in token.stderr, token.stderr[-2000:]  # older Ray: none
     log = (temp_dir / "ray-start.log").open("w")
     head = subprocess.Popen(
         [ray, "start", "--head", "--block", f"--port={port}", "--node-ip-address=127.0.0.1", "--num-cpus=2",
@@ -120,7 +123,8 @@ def test_sweep_on_a_ray_cluster_matches_the_joblib_sweep(ray_cluster, tmp_path):
     worker_pids = {int(m.group(1)) for p in temp_dir.glob("session_*/logs/worker-*.out")
                    if (m := re.search(r"-(\d+)\.out$", p.name))}
     assert {r["run"]["pid"] for r in records} <= worker_pids, (sorted(worker_pids), out.stdout[-2000:])
-    # Each episode's result line reaches the user (Ray would fold lines that differ only in numbers).
+    # Each episode's result line reaches the user, the last one too (Ray's own forwarding of worker
+    # output is asynchronous: it lost that one when the sweep disconnected right after the job).
     for seed in range(4):
         assert f"fe3 [vefep, seed {seed}]:" in out.stdout, out.stdout[-3000:]
 
@@ -192,7 +196,7 @@ def job(i):
     if i == 1:
         os._exit(3)  # the worker dies: Ray cannot finish this job
     time.sleep(2)
-    return i
+    return i, f"job {i} out\\n", ""  # (JobReturn, stdout, stderr) as the launcher's task returns them
 
 refs = [job.remote(i) for i in range(3)]
 try:
@@ -200,7 +204,7 @@ try:
 except _core.RayLauncherError as e:
     done, _ = ray.wait(refs, num_returns=3, timeout=0)
     print("ERROR", e)
-    print("FINISHED", len(done), ray.get(refs[0]), ray.get(refs[2]))
+    print("FINISHED", len(done), ray.get(refs[0])[0], ray.get(refs[2])[0])
 """
 
 
@@ -213,3 +217,4 @@ def test_a_job_ray_cannot_finish_fails_the_sweep_after_the_others(ray_cluster):
     assert re.fullmatch(r"ERROR job #1 \(seed=1\) failed in Ray: \w+Error: .+", lines[0]), lines[0]
     assert "\n" not in lines[0]
     assert lines[1] == "FINISHED 3 0 2"  # the other jobs had finished when the error was raised
+    assert "job 0 out" in out.stdout and "job 2 out" in out.stdout  # and their output was printed
