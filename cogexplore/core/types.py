@@ -202,7 +202,9 @@ class Candidate:
 
     ``number`` is the 1-based index shown to the selector (the paper's numbered list);
     ``distance`` is the Euclidean distance from the robot; ``path_length`` the planned path length
-    when the generator knows it.
+    when the generator knows it. ``graph_path``: when the generator plans on a graph (``gbplanner``),
+    the vertices (world xyz, the robot first, this point last) of its shortest path there, so
+    that a selector can score the path itself (VEFEP); None otherwise. Not part of ``to_dict``.
     """
 
     number: int
@@ -213,6 +215,7 @@ class Candidate:
     new: bool = False
     distance: float = 0.0
     path_length: float | None = None
+    graph_path: tuple[tuple[float, float, float], ...] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         # Written out field by field: dataclasses.asdict's deep copy was a visible share of the

@@ -5,14 +5,14 @@ from cogexplore.core.grid import FREE, OCCUPIED, UNKNOWN
 from cogexplore.core.interfaces import PluginContext
 from cogexplore.core.planning import distance_field, plan_path
 from cogexplore.core.types import CandidateKind, ObjectPoint, Pose
-from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates, GBPlannerConfig
+from cogexplore.plugins.candidates.lattice import LatticeCandidates, LatticeConfig
 from cogexplore.plugins.mapper import synthetic
 from cogexplore.plugins.mapper.voxel import VoxelMapper
 from cogexplore.testing.contracts import CandidateGeneratorContract
 
 
 def make(seed=0, **kw):
-    return GBPlannerCandidates(GBPlannerConfig(**kw), PluginContext(seed=seed))
+    return LatticeCandidates(LatticeConfig(**kw), PluginContext(seed=seed))
 
 
 def of_kind(cands, kind):
@@ -180,8 +180,8 @@ def test_paths_to_candidates_avoid_obstacles_and_glass():
             assert (seg[cross, 1] > 4.6 + off[1]).all()
 
 
-class TestGBPlannerContract(CandidateGeneratorContract):
-    plugin_name = "gbplanner"
+class TestLatticeContract(CandidateGeneratorContract):
+    plugin_name = "lattice"
 
 
 def test_new_points_survive_the_thinning(grid_mapper):

@@ -1,0 +1,165 @@
+"""Volumetric gain by ray casting a lidar model against the map (GBPlanner's "ray model").
+
+Shared by the ``gbplanner`` candidate generator (which marks frontier vertices by it) and the
+``vefep`` selector (which scores paths by it); core, because plugin families never import each
+other. Only the mapper's read-only :meth:`~cogexplore.core.interfaces.Mapper.query` is used.
+
+From a viewpoint (a floor point lifted to the sensor height), rays leave on a regular
+azimuth × elevation pattern spanning the lidar's field of view; each ray is sampled every
+``step_m`` (with GBPlanner's non-uniform schedule, coarser farther out) up to the lidar's range and
+stops at the first occupied sample. The unknown samples it passes are the view's unknown voxels.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cogexplore.core.interfaces import Mapper
+
+UNKNOWN_STATE = -1
+OCCUPIED_STATE = 1
+
+
+@dataclass(frozen=True)
+class LidarGainModel:
+    """The sensor a volumetric gain is computed for.
+
+    ``max_range_m``, ``fov_down_deg``/``fov_up_deg`` and ``height_m`` should be the robot's own
+    lidar's; ``h_res_deg``/``v_res_deg`` the angular spacing of the gain rays; ``step_m`` the
+    sampling step along a ray; ``nonuniform``: the step grows by ``step_m`` every
+    ``grow_every_m`` metres until ``grow_until_m``, as GBPlanner's non-uniform ray cast does.
+    """
+
+    max_range_m: float = 20.0
+    fov_down_deg: float = 15.0
+    fov_up_deg: float = 15.0
+    height_m: float = 0.7
+    h_res_deg: float = 5.0
+    v_res_deg: float = 5.0
+    step_m: float = 0.8
+    nonuniform: bool = True
+    grow_every_m: float = 4.0
+    grow_until_m: float = 12.0
+
+    def validate(self, where: str) -> None:
+        """Raise ValueError naming ``where`` and the culprit field when the model is unusable."""
+        for name in ("max_range_m", "h_res_deg", "v_res_deg", "step_m"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{where}: {name} must be > 0 (got {getattr(self, name)})")
+        if self.fov_down_deg + self.fov_up_deg < 0:
+            raise ValueError(f"{where}: fov_down_deg + fov_up_deg must be >= 0")
+
+    def directions(self) -> np.ndarray:
+        """(R, 3) unit ray directions: azimuth in [-180°, 180°), elevation in [-down, +up)
+        (a one-row pattern at the horizon when the field is flat)."""
+        az = np.deg2rad(np.arange(-180.0, 180.0 - 1e-9, self.h_res_deg))
+        el = np.arange(-self.fov_down_deg, self.fov_up_deg - 1e-9, self.v_res_deg)
+        if el.size == 0:
+            el = np.array([0.0])
+        el = np.deg2rad(el)
+        a, e = np.meshgrid(az, el)
+        return np.stack([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)], axis=-1).reshape(-1, 3)
+
+    def distances(self) -> np.ndarray:
+        """(S,) sample distances along a ray, from 0 up to ``max_range_m``."""
+        out, step, size, last_grow = [], 0.0, self.step_m, 0.0
+        while step <= self.max_range_m + 1e-9:
+            if self.nonuniform and abs(last_grow - step) > self.grow_every_m and step <= self.grow_until_m:
+                last_grow = step
+                size += self.step_m
+            out.append(step)
+            step += size
+        return np.asarray(out, dtype=float)
+
+    @property
+    def full_view_samples(self) -> float:
+        """The normaliser of a view's unknown share: rays × range / step (all samples unknown on a
+        uniform schedule)."""
+        return self.directions().shape[0] * self.max_range_m / self.step_m
+
+
+def unknown_samples(
+    mapper: Mapper, floor_xyz: np.ndarray, model: LidarGainModel, chunk_points: int = 400_000
+) -> np.ndarray:
+    """(N,) number of unknown samples seen from each floor point (sensor at ``height_m`` above it)."""
+    p = np.asarray(floor_xyz, dtype=float).reshape(-1, 3)
+    n = p.shape[0]
+    if n == 0:
+        return np.zeros(0)
+    dirs = model.directions()
+    dist = model.distances()
+    rays = dirs[:, None, :] * dist[None, :, None]  # (R, S, 3) offsets from the sensor
+    per = rays.shape[0] * rays.shape[1]
+    block = max(1, chunk_points // per)
+    out = np.zeros(n)
+    for s in range(0, n, block):
+        eye = p[s : s + block].copy()
+        eye[:, 2] += model.height_m
+        pts = eye[:, None, None, :] + rays[None]
+        states = np.asarray(mapper.query(pts.reshape(-1, 3))).reshape(eye.shape[0], *rays.shape[:2])
+        # A ray stops at its first occupied sample: everything from there on is hidden.
+        open_ = np.cumsum(states == OCCUPIED_STATE, axis=-1) == 0
+        out[s : s + block] = ((states == UNKNOWN_STATE) & open_).sum(axis=(1, 2))
+    return out
+
+
+def is_frontier_view(unknown: np.ndarray, model: LidarGainModel, threshold: float) -> np.ndarray:
+    """GBPlanner's frontier test: the unknown share of the full view is at least ``threshold``."""
+    return np.asarray(unknown, dtype=float) / max(model.full_view_samples, 1e-9) >= threshold
+
+
+def heading_deviation(path_xy: np.ndarray, heading: float, step_m: float = 0.2) -> float:
+    """GBPlanner's S(σ, σe): dynamic-time-warping distance between the path σ (resampled every
+    ``step_m``) and the straight segment σe of the same length from the path's start along
+    ``heading``, divided by the squared path length. 0 for a straight path along ``heading``;
+    inf for a path of zero length.
+    """
+    return float(heading_deviations([path_xy], heading, step_m)[0])
+
+
+def heading_deviations(paths_xy: list[np.ndarray], heading: float, step_m: float = 0.2, batch: int = 64) -> np.ndarray:
+    """:func:`heading_deviation` of many paths at once (one dynamic programme per batch of paths
+    of similar length, swept by anti-diagonals)."""
+    u = np.array([math.cos(heading), math.sin(heading)])
+    seqs, totals = [], np.zeros(len(paths_xy))
+    for k, path in enumerate(paths_xy):
+        p = np.asarray(path, dtype=float)[:, :2]
+        if p.shape[0] < 2:
+            seqs.append(None)
+            continue
+        cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+        total = float(cum[-1])
+        if total <= 1e-9:
+            seqs.append(None)
+            continue
+        s = np.append(np.arange(0.0, total, step_m), total)
+        a = np.stack([np.interp(s, cum, p[:, 0]), np.interp(s, cum, p[:, 1])], axis=1)
+        b = p[0][None, :] + s[:, None] * u[None, :]
+        seqs.append(np.linalg.norm(a[:, None, :] - b[None, :, :], axis=-1))
+        totals[k] = total
+    out = np.full(len(paths_xy), np.inf)
+    live = sorted((k for k, c in enumerate(seqs) if c is not None), key=lambda k: seqs[k].shape[0])
+    for g in range(0, len(live), batch):
+        group = live[g : g + batch]
+        out[group] = _dtw_batch([seqs[k] for k in group]) / totals[group] ** 2
+    return out
+
+
+def _dtw_batch(costs: list[np.ndarray]) -> np.ndarray:
+    """DTW distances (sum of matched costs) for square cost matrices of possibly different sizes."""
+    n = max(c.shape[0] for c in costs)
+    cost = np.full((len(costs), n, n), np.inf)
+    for k, c in enumerate(costs):
+        cost[k, : c.shape[0], : c.shape[1]] = c
+    acc = np.full((len(costs), n + 1, n + 1), np.inf)
+    acc[:, 0, 0] = 0.0
+    for d in range(2, 2 * n + 1):  # cells (i, j) with i + j = d depend on diagonals d-1 and d-2 only
+        i = np.arange(max(1, d - n), min(n, d - 1) + 1)
+        j = d - i
+        best = np.minimum(np.minimum(acc[:, i - 1, j - 1], acc[:, i - 1, j]), acc[:, i, j - 1])
+        acc[:, i, j] = cost[:, i - 1, j - 1] + best
+    sizes = np.array([c.shape[0] for c in costs])
+    return acc[np.arange(len(costs)), sizes, sizes]
