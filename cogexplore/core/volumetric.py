@@ -39,7 +39,7 @@ class LidarGainModel:
     height_m: float = 0.7
     h_res_deg: float = 5.0
     v_res_deg: float = 5.0
-    step_m: float = 0.8
+    step_m: float = 0.2
     nonuniform: bool = True
     grow_every_m: float = 4.0
     grow_until_m: float = 12.0

@@ -33,8 +33,9 @@ lidar:
   # Gain-ray resolution 5 degrees both ways (smb.yaml:24).
   h_res_deg: 5.0
   v_res_deg: 5.0
-  # Step along a gain ray: exp_gain_voxel_size (smb.yaml:134); non-uniform ray cast (smb.yaml:138).
-  step_m: 0.8
+  # Step along a gain ray: the map voxel, tsdf_voxel_size 0.2 (gbplanner/config/smb/voxblox_sim_config.yaml:5)
+  # x ray_cast_step_size_multiplier 1.0 (smb.yaml:139); non-uniform ray cast (smb.yaml:138).
+  step_m: 0.2
   nonuniform: true
 # frontier_percentage_threshold (smb.yaml:25; the test of planner_common/src/params.cpp:426-433).
 frontier_percentage_threshold: 0.05

@@ -37,11 +37,12 @@ lidar:
   fov_down_deg: ${oc.select:env.lidar.fov_down_deg,15.0}
   fov_up_deg: ${oc.select:env.lidar.fov_up_deg,15.0}
   height_m: ${oc.select:env.lidar.height_m,0.7}
-  # Gain-ray resolution 5 degrees (smb.yaml:24); step exp_gain_voxel_size 0.8 (smb.yaml:134),
-  # non-uniform ray cast (smb.yaml:138; step schedule voxblox_alt_impl.cpp:459-500).
+  # Gain-ray resolution 5 degrees (smb.yaml:24); step: the map voxel, tsdf_voxel_size 0.2
+  # (gbplanner/config/smb/voxblox_sim_config.yaml:5) x ray_cast_step_size_multiplier 1.0 (smb.yaml:139);
+  # non-uniform ray cast (smb.yaml:138; schedule planner_common/src/voxblox/voxblox_alt_impl.cpp:459-500).
   h_res_deg: 5.0
   v_res_deg: 5.0
-  step_m: 0.8
+  step_m: 0.2
   nonuniform: true
 # Ask candidates=gbplanner to list its whole graph, unthinned (its full_graph reads this).
 wants_full_graph: true

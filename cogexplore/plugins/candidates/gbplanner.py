@@ -72,7 +72,7 @@ class LidarConfig:
     h_res_deg: float = 5.0
     v_res_deg: float = 5.0
     # Sampling step (m) along a gain ray.
-    step_m: float = 0.8
+    step_m: float = 0.2
     # The step grows with distance (GBPlanner's non-uniform ray cast).
     nonuniform: bool = True
 

@@ -58,7 +58,7 @@ class VEFEPLidarConfig:
     h_res_deg: float = 5.0
     v_res_deg: float = 5.0
     # Sampling step (m) along a gain ray; non-uniform (growing) steps.
-    step_m: float = 0.8
+    step_m: float = 0.2
     nonuniform: bool = True
 
 
