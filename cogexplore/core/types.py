@@ -204,7 +204,11 @@ class Candidate:
     ``distance`` is the Euclidean distance from the robot; ``path_length`` the planned path length
     when the generator knows it. ``graph_path``: when the generator plans on a graph (``gbplanner``),
     the vertices (world xyz, the robot first, this point last) of its shortest path there, so
-    that a selector can score the path itself (VEFEP); None otherwise. Not part of ``to_dict``.
+    that a selector can score the path itself (VEFEP); None otherwise. ``view_gain``: when the
+    generator ray-cast this point's lidar view, ``(model, unknown)``: the
+    :class:`~cogexplore.core.volumetric.LidarGainModel` it cast with and the number of unknown ray
+    samples seen, so that a selector with the same model need not cast it again; None otherwise.
+    Neither is part of ``to_dict``.
     """
 
     number: int
@@ -216,6 +220,7 @@ class Candidate:
     distance: float = 0.0
     path_length: float | None = None
     graph_path: tuple[tuple[float, float, float], ...] | None = None
+    view_gain: tuple[Any, float] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         # Written out field by field: dataclasses.asdict's deep copy was a visible share of the

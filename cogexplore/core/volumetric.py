@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from cogexplore.core.interfaces import Mapper
 
@@ -84,26 +85,76 @@ class LidarGainModel:
 def unknown_samples(
     mapper: Mapper, floor_xyz: np.ndarray, model: LidarGainModel, chunk_points: int = 400_000
 ) -> np.ndarray:
-    """(N,) number of unknown samples seen from each floor point (sensor at ``height_m`` above it)."""
+    """(N,) number of unknown samples seen from each floor point (sensor at ``height_m`` above it).
+
+    Rays are marched in blocks of samples, and a ray that has met an occupied sample is not
+    queried further: the counts are exactly those of casting every sample (everything past a
+    ray's first occupied sample is hidden anyway), at a fraction of the mapper queries.
+    """
     p = np.asarray(floor_xyz, dtype=float).reshape(-1, 3)
     n = p.shape[0]
     if n == 0:
         return np.zeros(0)
     dirs = model.directions()
     dist = model.distances()
-    rays = dirs[:, None, :] * dist[None, :, None]  # (R, S, 3) offsets from the sensor
-    per = rays.shape[0] * rays.shape[1]
-    block = max(1, chunk_points // per)
+    eye = p.copy()
+    eye[:, 2] += model.height_m
     out = np.zeros(n)
-    for s in range(0, n, block):
-        eye = p[s : s + block].copy()
-        eye[:, 2] += model.height_m
-        pts = eye[:, None, None, :] + rays[None]
-        states = np.asarray(mapper.query(pts.reshape(-1, 3))).reshape(eye.shape[0], *rays.shape[:2])
-        # A ray stops at its first occupied sample: everything from there on is hidden.
-        open_ = np.cumsum(states == OCCUPIED_STATE, axis=-1) == 0
-        out[s : s + block] = ((states == UNKNOWN_STATE) & open_).sum(axis=(1, 2))
+    # The (viewpoint, ray) pairs still open, marched together block by block.
+    vi = np.repeat(np.arange(n), dirs.shape[0])
+    ri = np.tile(np.arange(dirs.shape[0]), n)
+    for s0, s1 in _sample_blocks(dist.size):
+        if vi.size == 0:
+            break
+        length = s1 - s0
+        hit = np.zeros(vi.size, dtype=bool)
+        block = max(1, chunk_points // length)
+        for c in range(0, vi.size, block):
+            v, r = vi[c : c + block], ri[c : c + block]
+            # Same arithmetic, in the same order, as casting every sample at once.
+            pts = eye[v][:, None, :] + dirs[r][:, None, :] * dist[None, s0:s1, None]
+            states = np.asarray(mapper.query(pts.reshape(-1, 3))).reshape(v.size, length)
+            occ = states == OCCUPIED_STATE
+            open_ = np.cumsum(occ, axis=1) == 0
+            seen = ((states == UNKNOWN_STATE) & open_).sum(axis=1)
+            out += np.bincount(v, weights=seen, minlength=n)
+            hit[c : c + block] = occ.any(axis=1)
+        vi, ri = vi[~hit], ri[~hit]
     return out
+
+
+def _sample_blocks(s: int, first: int = 12) -> list[tuple[int, int]]:
+    """Sample-index blocks of a ray march: short first (most rays indoors end at a near wall),
+    doubling after."""
+    out, start, size = [], 0, first
+    while start < s:
+        out.append((start, min(s, start + size)))
+        start += size
+        size *= 2
+    return out
+
+
+def cluster_representatives(xy: np.ndarray, radius: float, first: np.ndarray | None = None) -> np.ndarray:
+    """GBPlanner's vertex clustering for the gain (rrg.cpp ``computeExplorationGain`` with
+    ``cluster_vertices_for_gain``): take the next vertex without a gain (the ``first`` ones — its
+    leaves — before the others), compute its gain, and give it to every vertex still without one
+    within ``radius``. Returns (N,) the index of the vertex whose gain each vertex takes."""
+    xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+    n = xy.shape[0]
+    rep = np.full(n, -1, dtype=np.int64)
+    if n == 0:
+        return rep
+    lead = np.zeros(n, dtype=bool) if first is None else np.asarray(first, dtype=bool)
+    order = np.concatenate([np.flatnonzero(lead), np.flatnonzero(~lead)])
+    near = cKDTree(xy).query_ball_point(xy, r=radius)
+    for v in order:
+        if rep[v] >= 0:
+            continue
+        rep[v] = v
+        for u in near[v]:
+            if rep[u] < 0:
+                rep[u] = v
+    return rep
 
 
 def is_frontier_view(unknown: np.ndarray, model: LidarGainModel, threshold: float) -> np.ndarray:

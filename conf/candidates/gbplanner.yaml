@@ -39,7 +39,8 @@ lidar:
   nonuniform: true
 # frontier_percentage_threshold (smb.yaml:25; the test of planner_common/src/params.cpp:426-433).
 frontier_percentage_threshold: 0.05
-# cluster_vertices_for_gain with clustering_radius 0.5 (smb.yaml:142-143).
+# cluster_vertices_for_gain with clustering_radius 0.5 (smb.yaml:142-143): the next vertex without a
+# gain (leaves first) is cast and lends its gain to every gainless vertex within the radius (rrg.cpp:2763-2822).
 gain_cluster_radius_m: 0.5
 # List every reachable vertex unthinned: on when the selector asks for it (selector=vefep does).
 full_graph: ${oc.select:selector.wants_full_graph,false}

@@ -29,7 +29,8 @@ direction_min_motion_m: 0.75
 traverse_length_max_m: 6.0
 # kGDistancePenalty of the global planner's frontier choice (rrg.cpp:5079-5081).
 global_distance_penalty: 0.01
-# cluster_vertices_for_gain, clustering_radius 0.5 (smb.yaml:142-143).
+# cluster_vertices_for_gain, clustering_radius 0.5 (smb.yaml:142-143; greedy, rrg.cpp:2763-2822), for the
+# vertices the generator did not cast already (it hands its counts on in Candidate.view_gain).
 gain_cluster_radius_m: 0.5
 lidar:
   # The robot's own lidar (env.lidar); fallbacks: GBPlanner's VLP16, max_range 20, vertical fov pi/6 (smb.yaml:20,23).

@@ -33,6 +33,7 @@ same graphs.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -45,7 +46,7 @@ from cogexplore.core.errors import ConfigError
 from cogexplore.core.grid import FREE, Grid2D
 from cogexplore.core.interfaces import CandidateGenerator, Mapper, PluginContext
 from cogexplore.core.types import Candidate, CandidateKind, ObjectPoint, Pose
-from cogexplore.core.volumetric import LidarGainModel, is_frontier_view, unknown_samples
+from cogexplore.core.volumetric import LidarGainModel, cluster_representatives, is_frontier_view, unknown_samples
 from cogexplore.plugins.candidates.common import (
     Point,
     by_distance,
@@ -390,7 +391,10 @@ class GBPlannerCandidates(CandidateGenerator):
         d_robot = np.hypot(graph.xy[:, 0] - pose.x, graph.xy[:, 1] - pose.y)
         offer &= d_robot >= (0.0 if cfg.full_graph else cfg.min_distance_m)
         idx = np.flatnonzero(offer)
-        unknown = self._gains(mapper, graph.xy[idx])
+        # Leaves of the shortest-path tree take their gain first (GBPlanner's clustering order).
+        leaf = np.ones(graph.xy.shape[0], dtype=bool)
+        leaf[pred[pred >= 0]] = False
+        unknown = self._gains(mapper, graph.xy[idx], leaf[idx])
         frontier = is_frontier_view(unknown, self.gain_model, cfg.frontier_percentage_threshold)
 
         def path_of(v: int) -> tuple[tuple[float, float, float], ...]:
@@ -443,21 +447,24 @@ class GBPlannerCandidates(CandidateGenerator):
         pts = objs + fronts + graph_pts
         if not cfg.full_graph:
             pts = pts[: max(0, cfg.max_candidates)]
-        vertex_of = {(float(graph.xy[v, 0]), float(graph.xy[v, 1]), 0.0): int(v) for v in idx}
+        vertex_of = {(float(graph.xy[v, 0]), float(graph.xy[v, 1]), 0.0): k for k, v in enumerate(idx)}
         out = []
         for c in number(pts):
-            v = vertex_of.get(c.xyz) if c.kind != CandidateKind.OBJECT else None
-            out.append(c if v is None else _with_path(c, path_of(v)))
+            k = vertex_of.get(c.xyz) if c.kind != CandidateKind.OBJECT else None
+            if k is None:
+                out.append(c)
+            else:
+                out.append(_with_path(c, path_of(int(idx[k])), (self.gain_model, float(unknown[k]))))
         return out
 
-    def _gains(self, mapper: Mapper, xy: np.ndarray) -> np.ndarray:
-        """Unknown samples seen from each vertex; vertices in one clustering cell share one cast."""
+    def _gains(self, mapper: Mapper, xy: np.ndarray, leaf: np.ndarray) -> np.ndarray:
+        """Unknown samples seen from each vertex, cast from GBPlanner's cluster representatives
+        (leaves first; a vertex within ``gain_cluster_radius_m`` of one takes its gain)."""
         if xy.shape[0] == 0:
             return np.zeros(0)
-        r = self.config.gain_cluster_radius_m
-        key = np.floor(xy / r).astype(np.int64)
-        uniq, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
-        centres = np.hstack([xy[first], np.zeros((first.size, 1))])
+        rep = cluster_representatives(xy, self.config.gain_cluster_radius_m, leaf)
+        heads, inv = np.unique(rep, return_inverse=True)
+        centres = np.hstack([xy[heads], np.zeros((heads.size, 1))])
         return unknown_samples(mapper, centres, self.gain_model)[inv.ravel()]
 
     def _spread(self, xy: np.ndarray, idx: np.ndarray, gain: np.ndarray) -> np.ndarray:
@@ -502,7 +509,5 @@ def _distances(graph: Graph, source: int) -> np.ndarray:
     return dijkstra(_matrix(graph), directed=False, indices=source)
 
 
-def _with_path(c: Candidate, path: tuple[tuple[float, float, float], ...]) -> Candidate:
-    import dataclasses
-
-    return dataclasses.replace(c, graph_path=path)
+def _with_path(c: Candidate, path: tuple[tuple[float, float, float], ...], gain: tuple) -> Candidate:
+    return dataclasses.replace(c, graph_path=path, view_gain=gain)

@@ -33,7 +33,12 @@ from cogexplore.core.errors import ConfigError
 from cogexplore.core.interfaces import PluginContext, SelectionContext, Selector
 from cogexplore.core.planning import plan_path
 from cogexplore.core.types import Candidate, CandidateKind, Decision, Task
-from cogexplore.core.volumetric import LidarGainModel, heading_deviations, unknown_samples
+from cogexplore.core.volumetric import (
+    LidarGainModel,
+    cluster_representatives,
+    heading_deviations,
+    unknown_samples,
+)
 from cogexplore.plugins.selector._geometry import (
     TargetGateConfig,
     confident_target,
@@ -151,15 +156,28 @@ class VEFEPSelector(Selector):
         return self.exploring_direction
 
     # -- gains --------------------------------------------------------------------------------------
-    def vertex_gains(self, mapper, xy: np.ndarray) -> np.ndarray:
-        """VG of each vertex: ``unknown_voxel_gain`` × unknown voxels its lidar view reaches."""
+    def vertex_gains(self, mapper, xy: np.ndarray, known: np.ndarray | None = None) -> np.ndarray:
+        """VG of each vertex: ``unknown_voxel_gain`` × unknown voxels its lidar view reaches.
+
+        ``known``: (N,) unknown-sample counts already cast with this selector's lidar model (the
+        generator's, see :attr:`Candidate.view_gain`), NaN where not; only the others are cast,
+        GBPlanner's way (a vertex within ``gain_cluster_radius_m`` of a cast one shares its gain)."""
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        if xy.shape[0] == 0:
-            return np.zeros(0)
-        key = np.floor(xy / self.config.gain_cluster_radius_m).astype(np.int64)
-        _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
-        centres = np.hstack([xy[first], np.zeros((first.size, 1))])
-        return self.config.unknown_voxel_gain * unknown_samples(mapper, centres, self.gain_model)[inv.ravel()]
+        unknown = np.full(xy.shape[0], np.nan) if known is None else np.array(known, dtype=float)
+        todo = np.flatnonzero(np.isnan(unknown))
+        if todo.size:
+            rep = cluster_representatives(xy[todo], self.config.gain_cluster_radius_m)
+            heads, inv = np.unique(rep, return_inverse=True)
+            centres = np.hstack([xy[todo][heads], np.zeros((heads.size, 1))])
+            unknown[todo] = unknown_samples(mapper, centres, self.gain_model)[inv.ravel()]
+        return self.config.unknown_voxel_gain * unknown
+
+    def _cast_by_generator(self, graph: list[Candidate], verts: list[tuple]) -> np.ndarray:
+        """The generator's unknown-sample counts of ``verts`` where it cast them with this
+        selector's lidar model (NaN elsewhere: the robot's own vertex, or another model)."""
+        cast = {c.xyz: c.view_gain[1] for c in graph
+                if c.view_gain is not None and c.view_gain[0] == self.gain_model}
+        return np.array([cast.get(v, np.nan) for v in verts], dtype=float)
 
     def path_gains(
         self, paths: list[np.ndarray], vertex_gain: list[np.ndarray], heading: float
@@ -210,7 +228,8 @@ class VEFEPSelector(Selector):
         leaves = [c for c in graph if c.graph_path[-1] not in interior]
         verts = sorted({v for c in leaves for v in c.graph_path})
         index = {v: i for i, v in enumerate(verts)}
-        vg_all = self.vertex_gains(context.mapper, np.array([v[:2] for v in verts]))
+        known = self._cast_by_generator(graph, verts)
+        vg_all = self.vertex_gains(context.mapper, np.array([v[:2] for v in verts]), known)
         paths = [np.array([v[:2] for v in c.graph_path]) for c in leaves]
         vgs = [vg_all[[index[v] for v in c.graph_path]] for c in leaves]
         g, _ = self.path_gains(paths, vgs, heading)
@@ -256,7 +275,8 @@ class VEFEPSelector(Selector):
         cfg = self.config
         fronts = [c for c in graph if c.kind == CandidateKind.FRONTIER]
         if fronts:
-            vg = self.vertex_gains(context.mapper, np.array([c.xyz[:2] for c in fronts]))
+            known = self._cast_by_generator(fronts, [c.xyz for c in fronts])
+            vg = self.vertex_gains(context.mapper, np.array([c.xyz[:2] for c in fronts]), known)
             score = vg * np.exp(-cfg.global_distance_penalty * np.array([travel_cost(c) for c in fronts]))
             if score.max() > 0:
                 i = int(np.lexsort(([c.number for c in fronts], -score))[0])

@@ -167,3 +167,18 @@ def test_full_graph_follows_the_selector_config():
 
 class TestGBPlannerContract(CandidateGeneratorContract):
     plugin_name = "gbplanner"
+
+
+def test_candidates_carry_the_gain_cast_at_their_cluster_representative(grid_mapper):
+    from cogexplore.core.volumetric import unknown_samples
+
+    mapper = office(grid_mapper)
+    gen = make(seed=2, full_graph=True)
+    cands = gen.generate(Pose(3.0, 3.0), mapper, [])
+    verts = np.vstack([gen.local_graph.xy, gen.global_graph.xy])
+    cast = unknown_samples(mapper, np.hstack([verts, np.zeros((verts.shape[0], 1))]), gen.gain_model)
+    for c in cands:
+        model, unknown = c.view_gain
+        assert model == gen.gain_model
+        near = np.hypot(*(verts - np.asarray(c.xyz[:2])).T) <= gen.config.gain_cluster_radius_m + 1e-9
+        assert np.isin(unknown, cast[near])  # GBPlanner's clustering: a vertex within the radius lent it
