@@ -5,8 +5,10 @@ voxel mapper from a tour of scans; then, at the same probe poses and on the same
 ``generate`` of ``candidates=lattice`` (the tile lattice), ``candidates=gbplanner`` (GBPlanner's
 random local graph + global graph + frontier gains; the list an LLM sees) and
 ``candidates=gbplanner`` with ``full_graph`` (what VEFEP asks for), plus one VEFEP decision on that
-full graph. Figures: median milliseconds per decision and their ratios to the lattice (reported,
-no target: the graph is meant to cost more; the decision budget is the lead's to judge).
+full graph. Figures: median milliseconds per decision and, measured in the same run, the ratios
+``candidates_gbplanner_vs_lattice_cost`` (gbplanner's generate / the lattice's) and
+``vefep_decision_vs_lattice_cost`` (a VEFEP decision, i.e. the full-graph generate plus VEFEP's
+select, / the lattice's generate). Reported without a target (issue 14 aims at ~3x).
 
     python benchmarks/bench_candidates.py [--quick]
 """
@@ -18,7 +20,7 @@ import statistics
 import time
 
 import numpy as np
-from bench_mapping import OFFSET, exploration_poses, make_scans
+from bench_mapping import OFFSET, SIM_LIDAR, exploration_poses, make_scans
 from resultline import emit
 
 from cogexplore.core.interfaces import SelectionContext
@@ -29,8 +31,6 @@ from cogexplore.plugins.mapper import synthetic
 from cogexplore.plugins.mapper.voxel import VoxelMapper
 from cogexplore.plugins.selector.vefep import VEFEPConfig, VEFEPLidarConfig, VEFEPSelector
 
-# The simulator's lidar (conf/env/sim.yaml), which both plugins read from env.lidar in a run.
-SIM_LIDAR = dict(max_range_m=30.0, fov_down_deg=15.0, fov_up_deg=15.0, height_m=0.75)
 
 
 def main() -> None:
@@ -74,6 +74,9 @@ def main() -> None:
     for name in gens:
         print(f"{name:15s} {med[name]:8.1f} ms per decision, {statistics.median(sizes[name]):.0f} candidates")
     print(f"{'vefep_select':15s} {med['vefep_select']:8.1f} ms per decision (on the full graph)")
+    lat = max(med["lattice"], 1e-9)
+    print(f"gbplanner generate / lattice: {med['gbplanner'] / lat:.1f}x; VEFEP decision (full-graph generate + "
+          f"select) / lattice: {(med['gbplanner_full'] + med['vefep_select']) / lat:.1f}x")
     print(f"local graph: {gens['gbplanner'].local_graph.xy.shape[0]} vertices, "
           f"{gens['gbplanner'].local_graph.edges.shape[0]} edges; global graph: "
           f"{gens['gbplanner'].global_graph.xy.shape[0]} vertices")
@@ -81,8 +84,8 @@ def main() -> None:
     emit("candidates_gbplanner_ms", med["gbplanner"])
     emit("candidates_gbplanner_full_ms", med["gbplanner_full"])
     emit("vefep_select_full_graph_ms", med["vefep_select"])
-    emit("candidates_gbplanner_vs_lattice_cost", med["gbplanner"] / max(med["lattice"], 1e-9))
-    emit("vefep_decision_vs_lattice_cost", (med["gbplanner_full"] + med["vefep_select"]) / max(med["lattice"], 1e-9))
+    emit("candidates_gbplanner_vs_lattice_cost", med["gbplanner"] / lat)
+    emit("vefep_decision_vs_lattice_cost", (med["gbplanner_full"] + med["vefep_select"]) / lat)
 
 
 if __name__ == "__main__":

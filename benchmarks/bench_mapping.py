@@ -4,7 +4,11 @@
    (16 beams × 900 azimuths, an office floor, indoor ranges), their ratio, and how well the two
    maps agree over the observed region.
 2. One decision's on-board work at Office-2 scale after a long exploration (map mostly known):
-   integrate one scan, refresh the traversability view, generate candidates, plan a path to one.
+   integrate one scan, refresh the traversability view, generate candidates, plan a path to one,
+   once with each generator on the same decisions: ``candidates=lattice`` (the tile lattice, which
+   ``decision_onboard_ms`` has always timed) and ``candidates=gbplanner`` (GBPlanner's random
+   graphs with the simulator's lidar for the frontier gains, ``decision_onboard_gbplanner_ms``).
+   ``benchmarks/bench_candidates.py`` compares the generators (and VEFEP) in more detail.
 
 Run: ``python benchmarks/bench_mapping.py [--quick] [--numpy]`` (``--numpy``: without the numba kernel).
 
@@ -24,13 +28,16 @@ import numpy as np
 from cogexplore.core.grid import FREE
 from cogexplore.core.planning import plan_path, shortest_path_tree
 from cogexplore.core.types import ObjectPoint, Pose
-from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates
+from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates, GBPlannerConfig, LidarConfig
+from cogexplore.plugins.candidates.lattice import LatticeCandidates
 from cogexplore.plugins.mapper import synthetic
 from cogexplore.plugins.mapper.voxel import VoxelMapper, _scan_kernel
 from resultline import emit
 
 OFFSET = np.array([0.037, 0.021, 0.013] * 2)  # keep surfaces off voxel boundaries
 LIDAR_Z = 0.5
+# The simulator's lidar (conf/env/sim.yaml), which candidates=gbplanner reads from env.lidar in a run.
+SIM_LIDAR = dict(max_range_m=30.0, fov_down_deg=15.0, fov_up_deg=15.0, height_m=0.75)
 
 
 def exploration_poses(
@@ -134,9 +141,13 @@ def decision_timing(world: np.ndarray, scans, probe_scans, quick: bool) -> None:
         f"map: {grid.shape[1]} × {grid.shape[0]} cells at {grid.resolution} m, free floor {free_m2:.0f} m², "
         f"after {len(scans)} scans"
     )
-    gen = GBPlannerCandidates()
+    gens = {
+        "lattice": LatticeCandidates(),
+        "gbplanner": GBPlannerCandidates(GBPlannerConfig(lidar=LidarConfig(**SIM_LIDAR))),
+    }
     rng = np.random.default_rng(1)
-    t_int, t_trav, t_search, t_gen, t_plan, t_tot, n_cands = [], [], [], [], [], [], []
+    t_int, t_trav, t_search = [], [], []
+    t_gen, t_plan, t_tot, n_cands = ({k: [] for k in gens} for _ in range(4))
     for i, s in enumerate(probe_scans):
         pose = Pose(float(s.origin[0]), float(s.origin[1]))
         obj = [ObjectPoint(1, "chair", np.array([pose.x + 3.0, pose.y + 1.0, 0.5]), 0.7)]
@@ -147,25 +158,31 @@ def decision_timing(world: np.ndarray, scans, probe_scans, quick: bool) -> None:
         t2 = time.perf_counter()
         shortest_path_tree(g, pose.xy)  # the search generate() would start with (cached per grid)
         t_s = time.perf_counter()
-        cands = gen.generate(pose, mapper, obj)
-        t3 = time.perf_counter()
-        goal = cands[int(rng.integers(len(cands)))] if cands else None
-        if goal is not None:
-            plan_path(g, pose.xy, np.asarray(goal.xyz[:2]))
-        t4 = time.perf_counter()
-        if i == 0:
-            continue  # warm-up
-        t_int.append(t1 - t0), t_trav.append(t2 - t1), t_search.append(t_s - t2), t_gen.append(t3 - t_s)
-        t_plan.append(t4 - t3)
-        t_tot.append(t4 - t0), n_cands.append(len(cands))
+        pick = int(rng.integers(1 << 30))
+        for name, gen in gens.items():  # the same map, pose and objects for both
+            t3 = time.perf_counter()
+            cands = gen.generate(pose, mapper, obj)
+            t4 = time.perf_counter()
+            if cands:
+                plan_path(g, pose.xy, np.asarray(cands[pick % len(cands)].xyz[:2]))
+            t5 = time.perf_counter()
+            if i == 0:
+                continue  # warm-up
+            t_gen[name].append(t4 - t3), t_plan[name].append(t5 - t4), n_cands[name].append(len(cands))
+            t_tot[name].append((t_s - t0) + (t5 - t3))
+        if i:
+            t_int.append(t1 - t0), t_trav.append(t2 - t1), t_search.append(t_s - t2)
     med = lambda v: statistics.median(v) * 1e3  # noqa: E731
-    print(f"decisions: {len(t_tot)}, candidates per decision (median): {statistics.median(n_cands):.0f}")
-    print(
-        f"median ms  integrate {med(t_int):.1f} | traversability {med(t_trav):.1f} | search {med(t_search):.1f} "
-        f"| candidates {med(t_gen):.1f} | plan {med(t_plan):.1f} | total {med(t_tot):.1f}"
-    )
-    print(f"           without the scan integration: {med([a - b for a, b in zip(t_tot, t_int)]):.1f}")
-    emit("decision_onboard_ms", med(t_tot))
+    print(f"decisions: {len(t_int)}")
+    print(f"median ms  integrate {med(t_int):.1f} | traversability {med(t_trav):.1f} | search {med(t_search):.1f}")
+    for name in gens:
+        print(
+            f"  candidates={name:9s} {statistics.median(n_cands[name]):3.0f} candidates | generate "
+            f"{med(t_gen[name]):.1f} | plan {med(t_plan[name]):.1f} | total {med(t_tot[name]):.1f} "
+            f"(without the scan integration {med([a - b for a, b in zip(t_tot[name], t_int)]):.1f})"
+        )
+    emit("decision_onboard_ms", med(t_tot["lattice"]))  # candidates=lattice, as this figure always was
+    emit("decision_onboard_gbplanner_ms", med(t_tot["gbplanner"]))
     print(f"scan update: {'compiled (numba)' if mapper.use_kernel and _scan_kernel() else 'numpy'}")
     print("(search = the shortest-path tree from the robot, shared by the candidates and the plan)")
 

@@ -50,7 +50,13 @@ BENCHES: dict[str, Bench] = {
     "mapping": Bench("bench_mapping.py", (), ("--quick",),
                      ("voxel_points_per_s", "voxel_compiled_vs_numpy_speedup", "voxel_compiled_numpy_identical",
                       "voxel_vs_octomap_speedup", "voxel_octomap_agreement_3d", "voxel_octomap_agreement_2d",
-                      "decision_onboard_ms"), 500),
+                      "decision_onboard_ms", "decision_onboard_gbplanner_ms"), 500),
+    # candidates=lattice vs candidates=gbplanner (GBPlanner's graphs) and a VEFEP decision, per decision
+    # on the same Office-2 map and poses; the ratios are reported (issue 14 aims at ~3x, not yet met).
+    "candidates": Bench("bench_candidates.py", (), ("--quick",),
+                        ("candidates_lattice_ms", "candidates_gbplanner_ms", "candidates_gbplanner_full_ms",
+                         "vefep_select_full_graph_ms", "candidates_gbplanner_vs_lattice_cost",
+                         "vefep_decision_vs_lattice_cost"), 600),
     "overhead": Bench("bench_overhead.py", ("--episodes", "2", "--rtf-tasks", "fe3"),
                       ("--episodes", "1", "--decisions", "20", "--rtf-tasks", "fe3"),
                       ("overhead_vs_real_decision", "overhead_ms", "overhead_plain_ms", "overhead_replay_ms",
