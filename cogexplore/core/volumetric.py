@@ -115,8 +115,8 @@ def unknown_samples(
             pts = eye[v][:, None, :] + dirs[r][:, None, :] * dist[None, s0:s1, None]
             states = np.asarray(mapper.query(pts.reshape(-1, 3))).reshape(v.size, length)
             occ = states == OCCUPIED_STATE
-            open_ = np.cumsum(occ, axis=1) == 0
-            seen = ((states == UNKNOWN_STATE) & open_).sum(axis=1)
+            open_ = np.logical_and.accumulate(~occ, axis=1)  # before the ray's first occupied sample
+            seen = np.count_nonzero((states == UNKNOWN_STATE) & open_, axis=1)
             out += np.bincount(v, weights=seen, minlength=n)
             hit[c : c + block] = occ.any(axis=1)
         vi, ri = vi[~hit], ri[~hit]
