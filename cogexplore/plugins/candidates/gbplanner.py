@@ -277,18 +277,22 @@ class GBPlannerCandidates(CandidateGenerator):
                     dist = cfg.edge_length_max_m
                     if not points_free(grid, new)[0]:
                         continue
-                if not segments_free(grid, xy[near][None], new[None])[0]:
-                    continue
-                xy[n] = new
-                edges.append((n, near, dist))
                 dn = np.sqrt(np.einsum("ij,ij->i", xy[:n] - new, xy[:n] - new))
                 cand = np.flatnonzero(
                     (dn <= cfg.nearest_range_m) & (dn > cfg.nearest_range_min_m) & (dn < cfg.nearest_range_max_m)
                 )
                 cand = cand[cand != near]
-                if cand.size:
-                    ok = segments_free(grid, np.repeat(new[None], cand.size, axis=0), xy[cand])
-                    edges.extend((n, int(j), float(dn[j])) for j in cand[ok])
+                # The edge to the nearest vertex (which decides) and those to the neighbours in one
+                # check; each segment's samples do not depend on the others'.
+                ok = segments_free(
+                    grid, np.vstack([xy[near][None], np.repeat(new[None], cand.size, axis=0)]),
+                    np.vstack([new[None], xy[cand]]),
+                )
+                if not ok[0]:
+                    continue
+                xy[n] = new
+                edges.append((n, near, dist))
+                edges.extend((n, int(j), float(dn[j])) for j in cand[ok[1:]])
                 n += 1
         e = np.array([(i, j) for i, j, _ in edges], dtype=np.int64).reshape(-1, 2)
         lengths = np.array([w for _, _, w in edges], dtype=float)
