@@ -4,7 +4,10 @@ defaults:
   - env: sim
   - task: fe1
   - mapper: voxel
-  - candidates: gbplanner
+  # lattice: the tile lattice the CE list was built on so far; candidates=gbplanner is GBPlanner's
+  # own random graph (issue 14), not yet the default: it costs ~26-35x the lattice per decision
+  # (benchmarks/bench_candidates.py) and its under-floor volumetric gain is still open.
+  - candidates: lattice
   - detector: sim
   - describer: sim_vqa
   - selector: semantic
