@@ -15,7 +15,9 @@ def test_candidate_to_dict_carries_every_field_rounded_and_json_ready():
     c = Candidate(number=3, kind=CandidateKind.OBJECT, xyz=(1.23456, np.float64(2.0), 0.5), label="red bin",
                   confidence=0.61, new=True, distance=np.float32(4.56789), path_length=7.00049)
     d = c.to_dict()
-    assert list(d) == [f.name for f in dataclasses.fields(Candidate)]
+    # The graph path and the generator's view gain are in-process hand-overs to the selector, not
+    # part of the record (Candidate.to_dict documents it).
+    assert list(d) == [f.name for f in dataclasses.fields(Candidate) if f.name not in ("graph_path", "view_gain")]
     assert d == {"number": 3, "kind": "object", "xyz": [1.235, 2.0, 0.5], "label": "red bin", "confidence": 0.61,
                  "new": True, "distance": 4.568, "path_length": 7.0}
     assert json.loads(dumps(d)) == d

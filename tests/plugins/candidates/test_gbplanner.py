@@ -157,8 +157,8 @@ def test_full_graph_follows_the_selector_config():
     from cogexplore.core.pipeline import _plain
 
     with initialize_config_module(config_module="cogexplore.conf", version_base=None):
-        vefep = compose("config", overrides=["selector=vefep"])
-        other = compose("config", overrides=["selector=nearest_frontier"])
+        vefep = compose("config", overrides=["selector=vefep", "candidates=gbplanner"])
+        other = compose("config", overrides=["selector=nearest_frontier", "candidates=gbplanner"])
     assert _plain(vefep.candidates)["full_graph"] is True
     assert _plain(other.candidates)["full_graph"] is False
     assert _plain(vefep.candidates)["lidar"]["max_range_m"] == vefep.env.lidar.max_range_m
