@@ -5,7 +5,8 @@
 Runs the episode once each way to warm up (importing rerun, building the scene), then ``--repeat``
 interleaved pairs in one process, and prints:
 
-    RESULT rerun_overhead_ratio <median wall with / without> target <= 1.35
+    RESULT rerun_overhead_ratio <median wall with / without>   (reported, no target: issue 17 asks
+                                                              for the figure, and none was promised)
     RESULT rerun_cpu_ratio <median process CPU time with / without>   (rerun's writer threads included;
                                                                         less sensitive to a loaded machine)
     RESULT rerun_same_episode 1 target == 1    (the recording changes nothing the episode does)
@@ -28,9 +29,6 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from resultline import emit  # noqa: E402
-
-TARGET_RATIO = 1.35
-
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -83,7 +81,7 @@ def main() -> int:
                           "wall_on_s": [round(r[0], 3) for r in on], "wall_off_s": [round(r[0], 3) for r in off],
                           "cpu_on_s": [round(r[1], 3) for r in on], "cpu_off_s": [round(r[1], 3) for r in off],
                           "rrd_kb": round(rrd_kb, 1)}))
-    emit("rerun_overhead_ratio", wall_on / wall_off, "<=", TARGET_RATIO)
+    emit("rerun_overhead_ratio", wall_on / wall_off)
     emit("rerun_cpu_ratio", cpu_on / cpu_off)
     emit("rerun_same_episode", 1.0 if same else 0.0, "==", 1)
     emit("rerun_rrd_kb_per_decision", rrd_kb / decisions)

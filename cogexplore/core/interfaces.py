@@ -73,10 +73,12 @@ class Plugin(abc.ABC):
         self.context = context if context is not None else PluginContext()
 
     def rng(self, salt: str = "") -> np.random.Generator:
-        """A generator seeded from the episode seed, the slot and ``salt`` (stable across runs)."""
+        """A generator seeded from the episode seed, the slot, the class (or its ``rng_name``, which a
+        renamed class sets to keep its former stream) and ``salt``: stable across runs."""
         import zlib
 
-        key = zlib.crc32(f"{self.slot}:{type(self).__name__}:{salt}".encode())
+        name = getattr(type(self), "rng_name", None) or type(self).__name__
+        key = zlib.crc32(f"{self.slot}:{name}:{salt}".encode())
         return np.random.default_rng([self.context.seed, key])
 
     def close(self) -> None:

@@ -82,6 +82,9 @@ class LatticeCandidates(CandidateGenerator):
     """Sparse global + dense local graph points, thinned by distance, plus frontiers and objects."""
 
     Config = LatticeConfig
+    #: The random stream it drew as ``GBPlannerCandidates`` before the rename, so every record of the
+    #: lattice made before it (the paper protocol, the sample report) stays reproducible.
+    rng_name = "GBPlannerCandidates"
 
     def __init__(self, config: LatticeConfig | None = None, context: PluginContext | None = None) -> None:
         super().__init__(config, context)
