@@ -2,7 +2,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import FREE, OCCUPIED, UNKNOWN
+from cogexplore.core.grid import FREE, OCCUPIED, UNKNOWN
 
 from cogexplore.core.errors import ConfigError
 from cogexplore.core.grid import Grid2D
