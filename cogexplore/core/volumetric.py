@@ -24,6 +24,34 @@ UNKNOWN_STATE = -1
 OCCUPIED_STATE = 1
 
 
+@dataclass
+class LidarGainConfig:
+    """The lidar whose view defines a vertex's volumetric gain, as a plugin setting (defaults: the
+    robot's own, read from ``env.lidar`` in the YAML); :meth:`model` makes the gain model."""
+
+    # Range (m) of the gain rays.
+    max_range_m: float = 20.0
+    # Field of view below / above the horizon (degrees).
+    fov_down_deg: float = 15.0
+    fov_up_deg: float = 15.0
+    # Sensor height above the floor (m).
+    height_m: float = 0.7
+    # Angular spacing (degrees) of the gain rays, horizontally and vertically.
+    h_res_deg: float = 5.0
+    v_res_deg: float = 5.0
+    # Sampling step (m) along a gain ray.
+    step_m: float = 0.2
+    # The step grows with distance (GBPlanner's non-uniform ray cast).
+    nonuniform: bool = True
+
+    def model(self) -> LidarGainModel:
+        return LidarGainModel(
+            max_range_m=self.max_range_m, fov_down_deg=self.fov_down_deg, fov_up_deg=self.fov_up_deg,
+            height_m=self.height_m, h_res_deg=self.h_res_deg, v_res_deg=self.v_res_deg,
+            step_m=self.step_m, nonuniform=self.nonuniform,
+        )
+
+
 @dataclass(frozen=True)
 class LidarGainModel:
     """The sensor a volumetric gain is computed for.

@@ -46,7 +46,7 @@ from cogexplore.core.errors import ConfigError
 from cogexplore.core.grid import FREE, Grid2D
 from cogexplore.core.interfaces import CandidateGenerator, Mapper, PluginContext
 from cogexplore.core.types import Candidate, CandidateKind, ObjectPoint, Pose
-from cogexplore.core.volumetric import LidarGainModel, cluster_representatives, is_frontier_view, unknown_samples
+from cogexplore.core.volumetric import LidarGainConfig, cluster_representatives, is_frontier_view, unknown_samples
 from cogexplore.plugins.candidates.common import (
     Point,
     by_distance,
@@ -55,39 +55,6 @@ from cogexplore.plugins.candidates.common import (
     object_points,
     reachability,
 )
-
-
-@dataclass
-class LidarConfig:
-    """The lidar whose view defines a vertex's volumetric gain (defaults: the robot's own, read
-    from ``env.lidar`` in the YAML)."""
-
-    # Range (m) of the gain rays.
-    max_range_m: float = 20.0
-    # Field of view below / above the horizon (degrees).
-    fov_down_deg: float = 15.0
-    fov_up_deg: float = 15.0
-    # Sensor height above the floor (m).
-    height_m: float = 0.7
-    # Angular spacing (degrees) of the gain rays, horizontally and vertically.
-    h_res_deg: float = 5.0
-    v_res_deg: float = 5.0
-    # Sampling step (m) along a gain ray.
-    step_m: float = 0.2
-    # The step grows with distance (GBPlanner's non-uniform ray cast).
-    nonuniform: bool = True
-
-    def model(self) -> LidarGainModel:
-        return LidarGainModel(
-            max_range_m=self.max_range_m,
-            fov_down_deg=self.fov_down_deg,
-            fov_up_deg=self.fov_up_deg,
-            height_m=self.height_m,
-            h_res_deg=self.h_res_deg,
-            v_res_deg=self.v_res_deg,
-            step_m=self.step_m,
-            nonuniform=self.nonuniform,
-        )
 
 
 @dataclass
@@ -116,7 +83,7 @@ class GBPlannerConfig:
     # The robot's cell is replaced by the nearest FREE cell within this distance (m) as the root.
     root_snap_m: float = 1.0
     # The robot's lidar, for the volumetric gain that marks frontier vertices.
-    lidar: LidarConfig = field(default_factory=LidarConfig)
+    lidar: LidarGainConfig = field(default_factory=LidarGainConfig)
     # A vertex is a frontier when its view's unknown share is at least this.
     frontier_percentage_threshold: float = 0.05
     # Vertices within this radius (m) share one gain computation (GBPlanner's clustering).

@@ -34,7 +34,7 @@ from cogexplore.core.interfaces import PluginContext, SelectionContext, Selector
 from cogexplore.core.planning import plan_path
 from cogexplore.core.types import Candidate, CandidateKind, Decision, Task
 from cogexplore.core.volumetric import (
-    LidarGainModel,
+    LidarGainConfig,
     cluster_representatives,
     heading_deviations,
     unknown_samples,
@@ -46,25 +46,6 @@ from cogexplore.plugins.selector._geometry import (
     resample_polyline,
     travel_cost,
 )
-
-
-@dataclass
-class VEFEPLidarConfig:
-    """The lidar whose view defines the volumetric gain (the robot's own, from ``env.lidar``)."""
-
-    # Range (m) of the gain rays.
-    max_range_m: float = 20.0
-    # Field of view below / above the horizon (degrees).
-    fov_down_deg: float = 15.0
-    fov_up_deg: float = 15.0
-    # Sensor height above the floor (m).
-    height_m: float = 0.7
-    # Angular spacing (degrees) of the gain rays.
-    h_res_deg: float = 5.0
-    v_res_deg: float = 5.0
-    # Sampling step (m) along a gain ray; non-uniform (growing) steps.
-    step_m: float = 0.2
-    nonuniform: bool = True
 
 
 @dataclass
@@ -92,7 +73,7 @@ class VEFEPConfig:
     # Vertices within this radius (m) share one gain computation.
     gain_cluster_radius_m: float = 0.5
     # The robot's lidar for the volumetric gain.
-    lidar: VEFEPLidarConfig = field(default_factory=VEFEPLidarConfig)
+    lidar: LidarGainConfig = field(default_factory=LidarGainConfig)
     # Ask the candidate generator for its whole graph (read by candidates=gbplanner's config).
     wants_full_graph: bool = True
     # Without graph paths: spacing (m) of the vertices sampled along each planned path ...
@@ -113,17 +94,7 @@ class VEFEPSelector(Selector):
     def __init__(self, config: VEFEPConfig | None = None, context: PluginContext | None = None) -> None:
         super().__init__(config, context)
         cfg = self.config
-        lc = cfg.lidar
-        self.gain_model = LidarGainModel(
-            max_range_m=lc.max_range_m,
-            fov_down_deg=lc.fov_down_deg,
-            fov_up_deg=lc.fov_up_deg,
-            height_m=lc.height_m,
-            h_res_deg=lc.h_res_deg,
-            v_res_deg=lc.v_res_deg,
-            step_m=lc.step_m,
-            nonuniform=lc.nonuniform,
-        )
+        self.gain_model = cfg.lidar.model()
         try:
             self.gain_model.validate("selector=vefep: lidar")
         except ValueError as e:

@@ -2,16 +2,16 @@ import math
 
 import numpy as np
 import pytest
-from cogexplore.core.grid import FREE, OCCUPIED, UNKNOWN
 
 from cogexplore.core.errors import ConfigError
-from cogexplore.core.grid import Grid2D
+from cogexplore.core.grid import FREE, OCCUPIED, UNKNOWN, Grid2D
 from cogexplore.core.interfaces import PluginContext
 from cogexplore.core.types import CandidateKind, Pose
-from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates, GBPlannerConfig, LidarConfig, segments_free
+from cogexplore.core.volumetric import LidarGainConfig
+from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates, GBPlannerConfig, segments_free
 from cogexplore.testing.contracts import CandidateGeneratorContract
 
-SMALL_LIDAR = LidarConfig(max_range_m=6.0, fov_down_deg=0.0, fov_up_deg=5.0)
+SMALL_LIDAR = LidarGainConfig(max_range_m=6.0, fov_down_deg=0.0, fov_up_deg=5.0)
 
 
 def make(seed=0, **kw):
@@ -148,7 +148,7 @@ def test_bad_config_names_the_key():
     with pytest.raises(ConfigError, match="edge_length_max_m"):
         make(edge_length_max_m=0.0)
     with pytest.raises(ConfigError, match="max_range_m"):
-        make(lidar=LidarConfig(max_range_m=0.0))
+        make(lidar=LidarGainConfig(max_range_m=0.0))
 
 
 def test_full_graph_follows_the_selector_config():

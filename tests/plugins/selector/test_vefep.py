@@ -6,7 +6,8 @@ from selector_helpers import FakeMapper, cand, make_context, target_object
 from cogexplore.core.grid import UNKNOWN
 from cogexplore.core.interfaces import Mapper
 from cogexplore.core.types import Pose
-from cogexplore.plugins.selector.vefep import VEFEPConfig, VEFEPLidarConfig, VEFEPSelector
+from cogexplore.core.volumetric import LidarGainConfig
+from cogexplore.plugins.selector.vefep import VEFEPConfig, VEFEPSelector
 from cogexplore.testing.contracts import SelectorContract
 
 
@@ -28,7 +29,7 @@ class AllUnknown(Mapper):
 
 def sim_lidar_selector(**kw) -> VEFEPSelector:
     """VEFEP with the simulator's lidar (30 m, -15°..+15°, 0.75 m high) and the published γ."""
-    lidar = VEFEPLidarConfig(max_range_m=30.0, fov_down_deg=15.0, fov_up_deg=15.0, height_m=0.75, step_m=1.0,
+    lidar = LidarGainConfig(max_range_m=30.0, fov_down_deg=15.0, fov_up_deg=15.0, height_m=0.75, step_m=1.0,
                              nonuniform=False)
     return VEFEPSelector(VEFEPConfig(lidar=lidar, **kw))
 
@@ -177,7 +178,7 @@ def test_explored_map_falls_back_and_choice_is_always_a_candidate():
     m.wall(-15, -15, 15, -13).wall(-15, 13, 15, 15).wall(-15, -15, -13, 15).wall(13, -15, 15, 15)
     rng = np.random.default_rng(0)
     cands = [cand(i + 1, "graph", *rng.uniform(-8, 8, 2)) for i in range(10)]
-    sel = VEFEPSelector(VEFEPConfig(lidar=VEFEPLidarConfig(fov_down_deg=0.0, fov_up_deg=5.0, max_range_m=25.0)))
+    sel = VEFEPSelector(VEFEPConfig(lidar=LidarGainConfig(fov_down_deg=0.0, fov_up_deg=5.0, max_range_m=25.0)))
     d = sel.select(make_context(cands, m))
     assert d.extras["rule"] == "fallback"
     assert any(d.candidate is c for c in cands)
