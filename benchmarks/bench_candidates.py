@@ -25,11 +25,12 @@ from resultline import emit
 
 from cogexplore.core.interfaces import SelectionContext
 from cogexplore.core.types import Pose, Task
-from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates, GBPlannerConfig, LidarConfig
+from cogexplore.core.volumetric import LidarGainConfig
+from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates, GBPlannerConfig
 from cogexplore.plugins.candidates.lattice import LatticeCandidates
 from cogexplore.plugins.mapper import synthetic
 from cogexplore.plugins.mapper.voxel import VoxelMapper
-from cogexplore.plugins.selector.vefep import VEFEPConfig, VEFEPLidarConfig, VEFEPSelector
+from cogexplore.plugins.selector.vefep import VEFEPConfig, VEFEPSelector
 
 
 
@@ -51,10 +52,10 @@ def main() -> None:
 
     gens = {
         "lattice": LatticeCandidates(),
-        "gbplanner": GBPlannerCandidates(GBPlannerConfig(lidar=LidarConfig(**SIM_LIDAR))),
-        "gbplanner_full": GBPlannerCandidates(GBPlannerConfig(lidar=LidarConfig(**SIM_LIDAR), full_graph=True)),
+        "gbplanner": GBPlannerCandidates(GBPlannerConfig(lidar=LidarGainConfig(**SIM_LIDAR))),
+        "gbplanner_full": GBPlannerCandidates(GBPlannerConfig(lidar=LidarGainConfig(**SIM_LIDAR), full_graph=True)),
     }
-    vefep = VEFEPSelector(VEFEPConfig(lidar=VEFEPLidarConfig(**SIM_LIDAR)))
+    vefep = VEFEPSelector(VEFEPConfig(lidar=LidarGainConfig(**SIM_LIDAR)))
     task = Task(name="bench", query="find it", target="fire extinguisher", scene="synthetic")
     times: dict[str, list[float]] = {k: [] for k in [*gens, "vefep_select"]}
     sizes: dict[str, list[int]] = {k: [] for k in gens}

@@ -28,7 +28,8 @@ import numpy as np
 from cogexplore.core.grid import FREE
 from cogexplore.core.planning import plan_path, shortest_path_tree
 from cogexplore.core.types import ObjectPoint, Pose
-from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates, GBPlannerConfig, LidarConfig
+from cogexplore.core.volumetric import LidarGainConfig
+from cogexplore.plugins.candidates.gbplanner import GBPlannerCandidates, GBPlannerConfig
 from cogexplore.plugins.candidates.lattice import LatticeCandidates
 from cogexplore.plugins.mapper import synthetic
 from cogexplore.plugins.mapper.voxel import VoxelMapper, _scan_kernel
@@ -143,7 +144,7 @@ def decision_timing(world: np.ndarray, scans, probe_scans, quick: bool) -> None:
     )
     gens = {
         "lattice": LatticeCandidates(),
-        "gbplanner": GBPlannerCandidates(GBPlannerConfig(lidar=LidarConfig(**SIM_LIDAR))),
+        "gbplanner": GBPlannerCandidates(GBPlannerConfig(lidar=LidarGainConfig(**SIM_LIDAR))),
     }
     rng = np.random.default_rng(1)
     t_int, t_trav, t_search = [], [], []
